@@ -17,11 +17,14 @@ set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Warnings as errors, per target. -ffp-contract=off: no FMA contraction, so
-# host and target round every float operation the same way.
+# host and target round every float operation the same way. -fno-math-errno
+# (after -fno-fast-math, which would turn errno back on): sqrtf is the one
+# correctly rounded instruction (SQRTSS, VSQRT.F32) with no libm call and,
+# on the target, no newlib errno / reentrancy struct in RAM.
 function(amr_strict target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla -Wdouble-promotion
-    -ffp-contract=off -fno-fast-math)
+    -ffp-contract=off -fno-fast-math -fno-math-errno)
 endfunction()
 
 # LCM: the PyPI wheel (installed into the project .venv by the Makefile)
@@ -33,7 +36,17 @@ if(NOT lcm_DIR)
     set(lcm_DIR "${_lcm_dir}" CACHE PATH "LCM CMake package (from the .venv lcm wheel)")
   endif()
 endif()
-find_package(lcm 1.5 CONFIG REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  # The target uses only lcm-gen (a host program) and the header-only
+  # lcm-coretypes; the package's 64-bit check is about its prebuilt host
+  # libraries, which the target never links.
+  set(_amr_void_p ${CMAKE_SIZEOF_VOID_P})
+  unset(CMAKE_SIZEOF_VOID_P)
+  find_package(lcm 1.5 CONFIG REQUIRED)
+  set(CMAKE_SIZEOF_VOID_P ${_amr_void_p})
+else()
+  find_package(lcm 1.5 CONFIG REQUIRED)
+endif()
 include(${lcm_DIR}/lcmUtilities.cmake)
 
 add_subdirectory(hal)
@@ -48,6 +61,12 @@ if(AMR_PORT STREQUAL "host")
     pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
     add_subdirectory(tests)
   endif()
+endif()
+
+# The firmware images and their tests under QEMU (ctest -L target).
+if(AMR_PORT STREQUAL "cortex_m")
+  enable_testing()
+  add_subdirectory(tests/target)
 endif()
 
 # libFuzzer harnesses of the host loaders (tests/fuzz/README.md): clang only,

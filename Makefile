@@ -8,6 +8,14 @@
 #   make quality  default planner (and the paper's five) vs the exact optimum
 #                 on generated maps (docs/planner_quality*.md)
 #   make results  the paper's Tables 3-8 beside our runs (docs/results.md)
+#   make target   the Cortex-M4F firmware images (build/cortex-m4)
+#   make test-target  the images under QEMU mps2-an386 against the host
+#   make target-report  flash, RAM, stack, instructions (docs/target_budget.md)
+#   make bench    core performance: Case A per algorithm, callgrind counts,
+#                 growth with map size, particles, waypoints
+#                 (docs/performance_core.md)
+#   make bench-peers  our PSO/FA and planners beside mealpy, pyswarms and
+#                 OMPL (docs/performance.md)
 
 SHELL        := /bin/bash
 PRESET       ?= host-release
@@ -52,7 +60,7 @@ configure: .deps/apt.stamp $(VENV)/.stamp
 build: configure
 	cmake --build --preset $(PRESET)
 
-test: build test-asan test-fuzz
+test: build test-asan test-fuzz test-target
 	ctest --preset $(PRESET)
 	AMR_SIM=$(abspath $(AMR_SIM)) PYTHONPATH=$(abspath $(BUILD))/lcmtypes $(PY) -m pytest -q tools/tests
 
@@ -67,7 +75,7 @@ test-asan: configure
 # FUZZ_SECONDS.
 FUZZ_SECONDS      ?= 60
 FUZZ_APT_PACKAGES := clang libclang-rt-14-dev
-FUZZ_TARGETS      := map_yaml movingai_map movingai_scen scenario
+FUZZ_TARGETS      := map_yaml movingai_map movingai_scen scenario uart_frame
 FUZZ_WORK         := build/fuzz/tests/fuzz/work
 
 .deps/fuzz-apt.stamp: Makefile
@@ -98,6 +106,36 @@ fuzz: fuzz-build
 	    -P tests/fuzz/run_fuzz.cmake || exit 1; \
 	done
 
+# The firmware on a Cortex-M4F: the cross toolchain and QEMU from Debian,
+# the cortex-m4 preset (cmake/arm-none-eabi-cortex-m4f.cmake), images in
+# build/cortex-m4/hal/ports/cortex_m. The target tests compare with the
+# host build, so they need it first.
+TARGET_APT_PACKAGES := gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+TARGET_BUILD        := build/cortex-m4
+
+.deps/target-apt.stamp: Makefile
+	@missing=""; for p in $(TARGET_APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "apt: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@mkdir -p .deps && touch $@
+
+target: configure .deps/target-apt.stamp
+	@test -f $(TARGET_BUILD)/build.ninja || cmake --preset cortex-m4 >/dev/null
+	cmake --build --preset cortex-m4
+
+test-target: build target
+	ctest --preset cortex-m4 -L target
+
+target-report: build target
+	$(PY) tools/target_report.py --build $(TARGET_BUILD) --out docs/target_budget.md
+
+.PHONY: target test-target target-report
+
 CASE_A := --map maps/case_a.yaml --start 0.75,7.5 --goal 4.7,3.0
 
 demo: build
@@ -124,6 +162,70 @@ quality: build
 
 results: build
 	$(PY) tools/make_results.py --amr-sim $(AMR_SIM) --out docs/results.md
+
+# Core performance (tools/bench_core.py -> docs/performance_core.md): Case A
+# per algorithm (process and plan times, callgrind instruction counts) and
+# growth against map size, particles and waypoints. valgrind has its own
+# apt stamp, so the other targets never need it. A few minutes.
+BENCH_APT_PACKAGES := valgrind
+
+.deps/bench-apt.stamp: Makefile
+	@missing=""; for p in $(BENCH_APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "apt: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@mkdir -p .deps && touch $@
+
+bench: build .deps/bench-apt.stamp
+	$(PY) tools/bench_core.py --amr-sim $(AMR_SIM) --work out/bench_core --out docs/performance_core.md
+
+.PHONY: bench
+
+# Our optimizers and planners beside mealpy, pyswarms and OMPL in one run
+# (tools/bench_peers.py -> docs/performance.md). Its own apt stamp, its own
+# venv (.venv-peers: mealpy 3.0.3 needs numpy <= 1.26, .venv pins 2.4) and
+# its own CMake project (bench/peers), so make test never needs any of it.
+PEERS_APT_PACKAGES := libompl-dev g++
+PEERS_VENV         := .venv-peers
+PEERS_PY           := $(PEERS_VENV)/bin/python
+PEERS_BUILD        := build/bench-peers
+
+.deps/peers-apt.stamp: Makefile
+	@missing=""; for p in $(PEERS_APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "apt: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@mkdir -p .deps && touch $@
+
+$(PEERS_VENV)/.stamp: tools/requirements-peers.txt .deps/apt.stamp
+	@test -x $(PEERS_PY) || python3 -m venv $(PEERS_VENV)
+	$(PEERS_PY) -m pip install -q --disable-pip-version-check -r tools/requirements-peers.txt
+	@touch $@
+
+bench-peers-build: .deps/apt.stamp .deps/peers-apt.stamp
+	@test -f $(PEERS_BUILD)/build.ninja || cmake -S bench/peers -B $(PEERS_BUILD) -G Ninja >/dev/null
+	cmake --build $(PEERS_BUILD)
+
+bench-peers: build bench-peers-build $(PEERS_VENV)/.stamp
+	AMR_SIM=$(abspath $(AMR_SIM)) AMR_PEERS_BUILD=$(abspath $(PEERS_BUILD)) \
+	  $(PEERS_PY) -m pytest -q tools/tests/test_bench_peers.py
+	$(PEERS_PY) tools/bench_peers.py --amr-sim $(AMR_SIM) --peers-build $(PEERS_BUILD) \
+	  --out docs/performance.md
+
+bench-peers-clean:
+	rm -rf $(PEERS_VENV) $(PEERS_BUILD) .deps/peers-apt.stamp
+
+distclean: bench-peers-clean
+
+.PHONY: bench-peers bench-peers-build bench-peers-clean
 
 clean:
 	rm -rf build out

@@ -23,3 +23,7 @@ amr_strict(amr_core)
 # both x86-64 SSE and the Cortex-M4F VSQRT); exp, log, sin, cos, atan2 are
 # our own (amr/mathf.h).
 target_link_libraries(amr_core PUBLIC m)
+# On the target: per-function stack frames (.su files) for the budget report.
+if(CMAKE_CROSSCOMPILING)
+  target_compile_options(amr_core PRIVATE -fstack-usage)
+endif()

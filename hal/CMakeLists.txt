@@ -15,3 +15,7 @@ if(AMR_PORT STREQUAL "host")
   target_link_libraries(amr_hal_host PUBLIC amr_hal_headers amr_core)
   amr_strict(amr_hal_host)
 endif()
+
+if(AMR_PORT STREQUAL "cortex_m")
+  add_subdirectory(ports/cortex_m)
+endif()

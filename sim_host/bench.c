@@ -1,4 +1,5 @@
 #include "bench.h"
+#include "fleet.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -17,12 +18,15 @@
 #define MAX_ALGOS 16
 #define MAX_SEEDS 1000
 
+static amr_objective_t g_bench_obj; /* --cost; the terms of every run are reported */
+
 static const char k_bench_help[] =
     "usage: amr_sim bench (--scenario FILE ... | --map FILE --start X,Y --goal X,Y)\n"
     "       amr_sim bench --movingai FILE.scen [--limit N]\n"
+    "       amr_sim bench --sizes\n"
     "                     [--algos LIST] [--seeds N] [--seed0 S] [--lstar ALGO|none]\n"
     "                     [--paper] [--particles P] [--iterations T] [--waypoints K]\n"
-    "                     [--clearance C] [--csv FILE] [--md FILE]\n"
+    "                     [--clearance C] [--cost SPEC] [--csv FILE] [--md FILE]\n"
     "\n"
     "Runs every algorithm of LIST (comma-separated, default: all) on every\n"
     "problem (each robot of each scenario file is one problem) for seeds\n"
@@ -30,7 +34,11 @@ static const char k_bench_help[] =
     "ALGO (default visgraph when built in; 'none' to skip).\n"
     "\n"
     "--csv FILE  one row per run: algorithm,problem,map,robot,seed,solved,length,\n"
-    "            lstar,ratio,best_iteration,iterations,evaluations,time_ms\n"
+    "            lstar,ratio,best_iteration,iterations,evaluations,time_ms, and every\n"
+    "            term of the objective for the path: term_length, term_clearance,\n"
+    "            term_smooth, term_energy (docs/fleet.md)\n"
+    "--cost SPEC objective of the swarm planners, e.g. length=1,energy=30\n"
+    "            (length, clearance, smooth, energy; default length=1)\n"
     "--md FILE   per problem: success rate, best, mean +- std, worst, median best\n"
     "            iteration, median time (default: stdout)\n"
     "--movingai  MovingAI benchmark check: for each entry of the .scen (its .map\n"
@@ -38,6 +46,7 @@ static const char k_bench_help[] =
     "            with the benchmark's rule (no corner cutting, c = 0, 1 m cells)\n"
     "            against the stated octile optimum; one CSV row per entry\n"
     "            (--csv) and a summary; exit 2 when any entry disagrees\n"
+    "--sizes     print the planners' fixed workspace sizes (bytes) as JSON and exit\n"
     "Progress goes to stderr when it is a terminal.\n"
     "exit status: 0 done (whatever the planners found), 1 bad input or usage\n";
 
@@ -243,6 +252,7 @@ int cmd_bench(int argc, char **argv)
     unsigned na = 0;
     amr_plan_request_t base;
     memset(&base, 0, sizeof base);
+    amr_objective_default(&g_bench_obj);
     float clearance = 0.15f;
     bool have_c = false, have_start = false, have_goal = false;
     const char *map = NULL;
@@ -257,6 +267,13 @@ int cmd_bench(int argc, char **argv)
         if (strcmp(a, "--paper") == 0) {
             base.paper = true;
             continue;
+        }
+        if (strcmp(a, "--sizes") == 0) {
+            printf("{\"amr_planner_t\": %zu, \"amr_swarm_t\": %zu, \"amr_search_t\": %zu, "
+                   "\"amr_ga_t\": %zu, \"amr_grid_ws_t\": %zu, \"amr_visgraph_ws_t\": %zu}\n",
+                   sizeof(amr_planner_t), sizeof(amr_swarm_t), sizeof(amr_search_t),
+                   sizeof(amr_ga_t), sizeof(amr_grid_ws_t), sizeof(amr_visgraph_ws_t));
+            return EXIT_SUCCESS;
         }
         if (strncmp(a, "--", 2) != 0) {
             snprintf(msg, sizeof msg, "unexpected argument '%s' (see --help)", a);
@@ -305,6 +322,9 @@ int cmd_bench(int argc, char **argv)
         } else if (strcmp(a, "--waypoints") == 0) {
             ok = cli_uint(a, v, 1, AMR_MAX_WAYPOINTS, &u, msg, sizeof msg);
             base.waypoints = (uint16_t)u;
+        } else if (strcmp(a, "--cost") == 0) {
+            ok = fleet_parse_cost(a, v, &g_bench_obj, msg, sizeof msg);
+            base.objective = &g_bench_obj;
         } else if (strcmp(a, "--csv") == 0) {
             csv_path = v;
         } else if (strcmp(a, "--md") == 0) {
@@ -368,7 +388,8 @@ int cmd_bench(int argc, char **argv)
     bool tty = isatty(2);
     if (csv) {
         fprintf(csv, "algorithm,problem,map,robot,seed,solved,length,lstar,ratio,best_iteration,"
-                     "iterations,evaluations,time_ms\n");
+                     "iterations,evaluations,time_ms,term_length,term_clearance,term_smooth,"
+                     "term_energy\n");
     }
     fprintf(md, "# amr_sim bench\n\n%s mode; seeds %u..%u; L* from %s.\n",
             base.paper ? "Paper" : "Default", (unsigned)seed0, (unsigned)(seed0 + seeds - 1),
@@ -428,11 +449,17 @@ int cmd_bench(int argc, char **argv)
                 ok += r->ok;
                 if (csv) {
                     double ratio = r->ok && isfinite(p->lstar) ? (double)res.length / (double)p->lstar : (double)NAN;
-                    fprintf(csv, "%s,%s,%s,%d,%u,%d,%.9g,%.9g,%.9g,%u,%u,%u,%.6f\n", algos[ai],
-                            p->name, p->map, p->robot, (unsigned)req.seed, r->ok ? 1 : 0,
+                    /* every term of the objective (objective.h), whatever the weights */
+                    amr_objective_terms_t tm = {NAN, NAN, NAN, NAN};
+                    if (r->ok) {
+                        amr_objective_terms(&g_bench_obj, req.map, req.clearance, res.path, res.n, &tm);
+                    }
+                    fprintf(csv, "%s,%s,%s,%d,%u,%d,%.9g,%.9g,%.9g,%u,%u,%u,%.6f,%.9g,%.9g,%.9g,%.9g\n",
+                            algos[ai], p->name, p->map, p->robot, (unsigned)req.seed, r->ok ? 1 : 0,
                             r->ok ? (double)res.length : (double)NAN, (double)p->lstar, ratio,
                             (unsigned)res.best_iteration, (unsigned)res.iterations,
-                            (unsigned)res.evaluations, res.ms);
+                            (unsigned)res.evaluations, res.ms, (double)tm.length,
+                            (double)tm.clearance, (double)tm.smooth, (double)tm.energy);
                 }
                 if (tty) {
                     fprintf(stderr, "\r%s: %s seed %u/%u   ", p->name, algos[ai], (unsigned)(s + 1), (unsigned)seeds);

@@ -3,6 +3,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "amr/config.h"
+#include "amr/tracker.h"
 #include "cli.h"
 
 void sim_faults_init(sim_faults_t *f)
@@ -77,6 +79,52 @@ bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *
     return true;
 }
 
+bool sim_faults_is_option(const char *opt)
+{
+    return strcmp(opt, "--actuation-delay") == 0 || strcmp(opt, "--pose-filter") == 0;
+}
+
+bool sim_faults_option(sim_faults_t *f, const char *opt, const char *val, char *msg, size_t len)
+{
+    char sub[256];
+    if (strcmp(opt, "--actuation-delay") == 0) {
+        if (!cli_uint(opt, val, 0, AMR_TRACKER_MAX_DELAY, &f->actuation_delay, sub, sizeof sub)) {
+            snprintf(msg, len, "%s: '%s' is not an integer in [0, %u]", opt, val,
+                     (unsigned)AMR_TRACKER_MAX_DELAY);
+            return false;
+        }
+        f->actuation_delay_set = true;
+        return true;
+    }
+    float k = 0.0f;
+    if (!cli_float(opt, val, &k, sub, sizeof sub) || !(k > 0.0f && k <= 1.0f)) {
+        snprintf(msg, len, "%s: '%s' is not a number in (0, 1]", opt, val);
+        return false;
+    }
+    f->pose_filter = k;
+    return true;
+}
+
+uint32_t sim_faults_actuation_delay(const sim_faults_t *f)
+{
+    if (f->actuation_delay_set) {
+        return f->actuation_delay;
+    }
+    return f->hal.delay <= AMR_TRACKER_MAX_DELAY ? f->hal.delay : AMR_TRACKER_MAX_DELAY;
+}
+
+float sim_faults_pose_filter(const sim_faults_t *f)
+{
+    if (f->pose_filter > 0.0f) {
+        return f->pose_filter;
+    }
+    float k = 1.0f;
+    if (amr_tracker_filter_gain(f->hal.noise_xy, SIM_MODEL_NOISE, &k) != AMR_OK) {
+        k = 1.0f;
+    }
+    return k;
+}
+
 void sim_faults_resolve(sim_faults_t *f, float L)
 {
     if (!f->noise_theta_set) {
@@ -89,7 +137,10 @@ void sim_faults_json(const sim_faults_t *f, char *buf, size_t len)
     const hal_host_faults_t *h = &f->hal;
     snprintf(buf, len,
              "{\"slip\": %.9g, \"noise\": %.9g, \"noise_theta\": %.9g, \"drop\": %.9g, "
-             "\"delay\": %u, \"saturate\": %.9g, \"seed\": %u}",
+             "\"delay\": %u, \"saturate\": %.9g, \"seed\": %u, \"actuation_delay\": %u, "
+             "\"pose_filter\": %.9g}",
              (double)h->slip, (double)h->noise_xy, (double)h->noise_theta, (double)h->drop,
-             (unsigned)h->delay, (double)h->saturate, (unsigned)h->seed);
+             (unsigned)h->delay, (double)h->saturate, (unsigned)h->seed,
+             (unsigned)sim_faults_actuation_delay(f),
+             (double)sim_faults_pose_filter(f));
 }

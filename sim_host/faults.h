@@ -7,6 +7,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "hal_host.h"
 
@@ -14,6 +15,13 @@ typedef struct {
     hal_host_faults_t hal;
     bool noise_theta_set; /* else noise_theta = noise_xy / L */
     unsigned count;       /* --fault options given */
+    /* The firmware's side (mission config): the actuation delay it
+     * compensates (--actuation-delay; by default the injected delay, as a
+     * drive chain's latency is measured when the robot is commissioned) and
+     * the pose filter weight (--pose-filter; 0: sim_faults_pose_filter). */
+    bool actuation_delay_set;
+    uint32_t actuation_delay;
+    float pose_filter;
 } sim_faults_t;
 
 /* Help text of the two options (for run --help). */
@@ -25,13 +33,40 @@ typedef struct {
     "                      drop=P        a wheel command is lost with probability P in [0, 1)\n" \
     "                      delay=N       commands reach the motors N ticks late, N in 0..5\n" \
     "                      saturate=V    the motors cannot exceed V m/s, V > 0\n"     \
-    "  --fault-seed N    seed of the fault model's random streams (default 1)\n"
+    "  --fault-seed N    seed of the fault model's random streams (default 1)\n"   \
+    "  --actuation-delay N  the delay, in periods, the firmware's tracker\n"          \
+    "                    compensates by predicting its pose through the commands\n"  \
+    "                    in flight (default: that of --fault delay=N, else 0)\n"    \
+    "  --pose-filter K   weight (0, 1] of a pose measurement against the pose\n"      \
+    "                    predicted from the commands sent (default: the Kalman\n"   \
+    "                    weight of --fault noise=S against 0.005 m per period\n"    \
+    "                    of model error; 1, off, without noise)\n"
 
 void sim_faults_init(sim_faults_t *f);
 
 /* Parses one --fault SPEC ("name=value") into f; false with a one-line
  * message naming the option and the value otherwise. */
 bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *msg, size_t len);
+
+/* True when opt is one of the firmware-side options above
+ * (--actuation-delay, --pose-filter). */
+bool sim_faults_is_option(const char *opt);
+
+/* Parses the value of such an option; false with a one-line message. */
+bool sim_faults_option(sim_faults_t *f, const char *opt, const char *val, char *msg, size_t len);
+
+/* The actuation delay the firmware is told about. */
+uint32_t sim_faults_actuation_delay(const sim_faults_t *f);
+
+/* Growth of the tracker's prediction error per period (std, m) assumed when
+ * weighing a pose measurement (unmodelled slip, drops, rounding). */
+#define SIM_MODEL_NOISE 0.005f
+
+/* The pose filter weight the firmware is given: --pose-filter, else the
+ * steady-state Kalman weight of the pose sensor's noise (--fault noise=S,
+ * as given in a sensor's data sheet) against SIM_MODEL_NOISE; 1 without
+ * noise. */
+float sim_faults_pose_filter(const sim_faults_t *f);
 
 /* Fills in what depends on the robot (noise_theta = noise_xy / L). */
 void sim_faults_resolve(sim_faults_t *f, float L);

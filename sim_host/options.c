@@ -113,6 +113,8 @@ int parse_options(int argc, char **argv, options_t *o, const char *help, opt_mod
             o->have_heading = true;
         } else if (strcmp(a, "--fault") == 0 && mode == OPT_RUN) {
             ok = sim_faults_parse(&o->faults, a, v, msg, sizeof msg);
+        } else if (mode == OPT_RUN && sim_faults_is_option(a)) {
+            ok = sim_faults_option(&o->faults, a, v, msg, sizeof msg);
         } else if (strcmp(a, "--fault-seed") == 0 && mode == OPT_RUN) {
             ok = cli_uint(a, v, 0, UINT32_MAX, &o->faults.hal.seed, msg, sizeof msg);
         } else if (strcmp(a, "--seeds") == 0 && mode == OPT_DEMO) {

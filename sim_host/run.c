@@ -12,6 +12,7 @@
 #include "amr/mathf.h"
 #include "amr/mission.h"
 #include "faults.h"
+#include "fleet.h"
 #include "hal_host.h"
 #include "amr_msgs_state_t.h"
 #include "lcm_out.h"
@@ -78,6 +79,11 @@ static float g_driven[2 * (MAX_TICKS + 2)];
 
 int cmd_run(int argc, char **argv)
 {
+    for (int i = 2; i < argc; ++i) {
+        if (strcmp(argv[i], "--scenario") == 0) {
+            return cmd_fleet(argc, argv); /* several robots, events: fleet.c */
+        }
+    }
     options_t o;
     int rc = parse_options(argc, argv, &o, k_run_help, OPT_RUN);
     if (rc >= 0) {
@@ -90,7 +96,7 @@ int cmd_run(int argc, char **argv)
     o.req.map = &hm.map;
     /* Validate the request the way plan does, for the same messages. */
     amr_problem_t check = {&hm.map, {o.start[0], o.start[1]}, {o.goal[0], o.goal[1]},
-                           o.req.clearance, 1};
+                           o.req.clearance, 1, NULL};
     amr_err_t bad = amr_baseline_check(&check);
     if (bad != AMR_OK) {
         rc = request_error(bad, &o, &hm.map);
@@ -103,6 +109,8 @@ int cmd_run(int argc, char **argv)
     if (o.tracker_gain > 0.0f) {
         cfg.tracker_gain = o.tracker_gain;
     }
+    cfg.actuation_delay = sim_faults_actuation_delay(&o.faults);
+    cfg.pose_filter = sim_faults_pose_filter(&o.faults);
     static hal_ctx_t hal;
     hal_host_init(&hal, o.start[0], o.start[1], o.have_heading ? o.heading : 0.0f, cfg.robot.L,
                   0.2f, MAX_TICKS);

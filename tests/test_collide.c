@@ -106,6 +106,70 @@ START_TEST(random_segments_zero_clearance)
 }
 END_TEST
 
+/* The graded count (amr_segment_violations) against the reference: every
+ * occupied cell the reference puts nearer than c - 1e-5 is counted, none
+ * farther than c + 1e-5 is, and counting stops at the cap. Segments often
+ * end near the right and top borders, where the band is clipped to the map. */
+static void run_counts(float res, float ox, float oy, float c, int n, double density)
+{
+    amr_map_t m;
+    random_map(&m, res, ox, oy, density);
+    const uint32_t caps[3] = {1, 7, 100000};
+    int nonzero = 0, checked = 0;
+    for (int i = 0; i < n; ++i) {
+        float ax = coord(ox, res, W), ay = coord(oy, res, H);
+        float bx, by;
+        double kind = urand();
+        if (kind < 0.25) { /* near the right / top border, inside the allowed region */
+            ax = ox + W * res - c - (float)(urand() * res);
+            bx = urand() < 0.5 ? ax : coord(ox, res, W);
+            by = oy + H * res - c - (float)(urand() * res);
+        } else if (kind < 0.35) { /* a point */
+            bx = ax;
+            by = ay;
+        } else if (kind < 0.5) { /* axis aligned */
+            bx = urand() < 0.5 ? ax : coord(ox, res, W);
+            by = bx == ax ? coord(oy, res, H) : ay;
+        } else {
+            bx = coord(ox, res, W);
+            by = coord(oy, res, H);
+        }
+        double bnd = ref_boundary(&m, ax, ay, bx, by);
+        if (bnd < c + 1e-5) {
+            continue; /* outside or on the edge of the allowed region */
+        }
+        uint32_t lower = 0, upper = 0;
+        for (int cy = 0; cy < H; ++cy)
+            for (int cx = 0; cx < W; ++cx)
+                if (amr_map_occupied(&m, cx, cy)) {
+                    double d = ref_seg_square(ax, ay, bx, by, ox + cx * (double)res,
+                                              oy + cy * (double)res, res);
+                    lower += d < c - 1e-5;
+                    upper += d < c + 1e-5;
+                }
+        uint32_t cap = caps[i % 3];
+        uint32_t got = amr_segment_violations(&m, ax, ay, bx, by, c, cap);
+        uint32_t lo = lower < cap ? lower : cap, hi = upper < cap ? upper : cap;
+        ck_assert_msg(lo <= got && got <= hi,
+                      "(%.9g, %.9g) -> (%.9g, %.9g) c %.9g cap %u: count %u, reference %u .. %u",
+                      ax, ay, bx, by, c, cap, got, lower, upper);
+        nonzero += got > 0;
+        ++checked;
+    }
+    ck_assert_int_gt(nonzero, checked / 20);
+    ck_assert_int_gt(checked - nonzero, checked / 20);
+}
+
+START_TEST(violation_counts_clearance)
+{
+    g_s = 0x2545F4914F6CDD1Dull; /* the same draws with or without CK_FORK */
+    run_counts(0.1f, 0.0f, 0.0f, 0.15f, 1200, 0.04);
+    run_counts(0.05f, -3.1f, 2.7f, 0.01f, 1200, 0.06); /* c < res / 2 */
+    run_counts(0.37f, 1.3f, -0.4f, 0.5f, 1200, 0.03);
+    run_counts(0.05f, 1000.0f, -250.0f, 0.15f, 800, 0.015); /* far from the origin */
+}
+END_TEST
+
 static void one_cell_map(amr_map_t *m)
 {
     ck_assert_int_eq(amr_map_init(m, W, H, 1.0f, 0.0f, 0.0f, g_buf, sizeof g_buf), AMR_OK);
@@ -226,6 +290,7 @@ static Suite *collide_suite(void)
     tcase_set_timeout(tr, 240);
     tcase_add_test(tr, random_segments_clearance);
     tcase_add_test(tr, random_segments_zero_clearance);
+    tcase_add_test(tr, violation_counts_clearance);
     suite_add_tcase(s, tr);
     TCase *te = tcase_create("edge_cases");
     tcase_add_test(te, edge_touching_allowed_at_zero_clearance);

@@ -168,6 +168,221 @@ START_TEST(tracker_deadbeat_step)
 }
 END_TEST
 
+/* --- delay compensation and pose filter (amr_tracker_predict) --- */
+
+/* A plant whose wheel commands act `delay` periods after they are given,
+ * integrated in double by Eqs. 3-5 as printed (the test's own copy). */
+typedef struct {
+    double x, y, th;
+    float q_r[AMR_TRACKER_MAX_DELAY + 1], q_l[AMR_TRACKER_MAX_DELAY + 1];
+    uint32_t delay;
+} delayed_plant_t;
+
+static void dplant_init(delayed_plant_t *p, double x, double y, double th, uint32_t delay)
+{
+    memset(p, 0, sizeof *p);
+    p->x = x;
+    p->y = y;
+    p->th = th;
+    p->delay = delay;
+}
+
+/* Gives the plant this period's command and drives one period with the one
+ * given `delay` periods ago (stopped before the first). */
+static void dplant_step(delayed_plant_t *p, const amr_wheel_cmd_t *c, double L, double ts)
+{
+    for (uint32_t i = p->delay; i > 0; --i) {
+        p->q_r[i] = p->q_r[i - 1];
+        p->q_l[i] = p->q_l[i - 1];
+    }
+    p->q_r[0] = c->v_r;
+    p->q_l[0] = c->v_l;
+    double vr = p->q_r[p->delay], vl = p->q_l[p->delay];
+    p->th += (vr - vl) * ts / L;
+    p->x += 0.5 * (vr + vl) * cos(p->th) * ts;
+    p->y += 0.5 * (vr + vl) * sin(p->th) * ts;
+}
+
+static void tracker_with(amr_tracker_t *tk, float gain, uint32_t delay, float filter)
+{
+    amr_robot_params_t rp;
+    amr_robot_params_paper(&rp);
+    ck_assert_int_eq(amr_tracker_init(tk, &rp, 0.2f, 1.0f, gain), AMR_OK);
+    ck_assert_int_eq(amr_tracker_set_compensation(tk, delay, filter), AMR_OK);
+}
+
+/* A still target 0.1 m ahead, gain g, delay d: nothing moves for d periods
+ * (the commands are in flight), then the predicted error shrinks by
+ * (1 - g) per period, so the true error is 0.1 (1 - g)^(t - d) for t >= d,
+ * down to the tracker's 0.1 mm dead band. */
+START_TEST(predictor_converges_on_delayed_plant_analytic)
+{
+    const float g = 0.5f;
+    for (uint32_t d = 0; d <= 3; ++d) {
+        amr_tracker_t tk;
+        tracker_with(&tk, g, d, 1.0f);
+        delayed_plant_t pl;
+        dplant_init(&pl, 0.9, 0.0, 0.0, d);
+        amr_traj_ref_t goal = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false};
+        /* (below 0.1 mm the tracker stops correcting the position) */
+        for (uint32_t t = 0; t < d + 9u; ++t) {
+            double want = t <= d ? 0.1 : 0.1 * pow(1.0 - g, (double)(t - d));
+            ck_assert_msg(fabs((1.0 - pl.x) - want) < 2e-6 && fabs(pl.y) < 1e-6,
+                          "delay %u tick %u: error %.7f, want %.7f", (unsigned)d, (unsigned)t,
+                          1.0 - pl.x, want);
+            amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
+            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &pred), AMR_OK);
+            amr_wheel_cmd_t c;
+            ck_assert_int_eq(amr_tracker_track(&tk, &pred, &goal, &goal, &c), AMR_OK);
+            dplant_step(&pl, &c, 0.25, 0.2);
+        }
+    }
+}
+END_TEST
+
+/* Deadbeat (gain 1) on a reference moving at 0.3 m/s along y = 0 from a
+ * 5 cm lateral offset, delay 3: the command given at tick k lands the robot
+ * on ref(k + 1) when it has acted, so from tick d + 1 on the robot is
+ * exactly d periods behind its reference, on the line. Told nothing about
+ * the delay (delay 0), the same loop does not settle. */
+START_TEST(predictor_keeps_deadbeat_under_delay)
+{
+    const uint32_t d = 3;
+    for (int comp = 1; comp >= 0; --comp) {
+        amr_tracker_t tk;
+        tracker_with(&tk, 1.0f, comp ? d : 0u, 1.0f);
+        delayed_plant_t pl;
+        dplant_init(&pl, 0.0, 0.05, 0.0, d);
+        double worst_late = 0.0;
+        for (uint32_t k = 0; k < 30; ++k) {
+            if (k >= d + 1u) {
+                double rx = 0.06 * (double)(k - d), e = hypot(pl.x - rx, pl.y);
+                worst_late = k >= 20 && e > worst_late ? e : worst_late;
+                if (comp) {
+                    ck_assert_msg(e < 2e-5, "tick %u: %.7f from ref(k - d)", (unsigned)k, e);
+                }
+            }
+            amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
+            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &pred), AMR_OK);
+            amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+            amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+            amr_wheel_cmd_t c;
+            ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
+            dplant_step(&pl, &c, 0.25, 0.2);
+        }
+        if (!comp) {
+            ck_assert_msg(worst_late > 0.01, "uncompensated: still within %.4f m", worst_late);
+        }
+    }
+}
+END_TEST
+
+/* The filter weight is the fixed point of the scalar Kalman recursion for
+ * a random walk (iterated here in double). */
+START_TEST(filter_gain_is_steady_state_kalman)
+{
+    const float meas[] = {0.001f, 0.01f, 0.02f, 0.05f, 0.5f};
+    const float model[] = {0.0001f, 0.005f, 0.01f, 0.1f};
+    for (size_t i = 0; i < sizeof meas / sizeof meas[0]; ++i) {
+        for (size_t j = 0; j < sizeof model / sizeof model[0]; ++j) {
+            double r = (double)meas[i] * meas[i], q = (double)model[j] * model[j], P = 1.0, K = 1.0;
+            for (int it = 0; it < 100000; ++it) {
+                double Pm = P + q;
+                K = Pm / (Pm + r);
+                P = (1.0 - K) * Pm;
+            }
+            float k = 0.0f;
+            ck_assert_int_eq(amr_tracker_filter_gain(meas[i], model[j], &k), AMR_OK);
+            ck_assert_msg(fabs(k - K) < 1e-5 * K + 1e-6, "sigma %g / %g: %.7f, Riccati %.7f",
+                          (double)meas[i], (double)model[j], (double)k, K);
+        }
+    }
+    float k = 0.0f;
+    ck_assert_int_eq(amr_tracker_filter_gain(0.0f, 0.005f, &k), AMR_OK);
+    ck_assert_float_eq(k, 1.0f); /* a perfect sensor: no filtering */
+    ck_assert_int_eq(amr_tracker_filter_gain(0.0f, 0.0f, &k), AMR_OK);
+    ck_assert_float_eq(k, 1.0f);
+    /* extremes: no overflow to 0 for a near-perfect sensor, no 0 weight */
+    ck_assert_int_eq(amr_tracker_filter_gain(1e-30f, 0.005f, &k), AMR_OK);
+    ck_assert_float_eq(k, 1.0f);
+    ck_assert_int_eq(amr_tracker_filter_gain(1e30f, 1e-30f, &k), AMR_OK);
+    ck_assert_float_eq(k, 1e-6f);
+    ck_assert_int_eq(amr_tracker_filter_gain(0.01f, 0.0f, &k), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_filter_gain(-0.01f, 0.005f, &k), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_filter_gain(0.01f, -0.005f, &k), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_filter_gain(NAN, 0.005f, &k), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_filter_gain(0.01f, INFINITY, &k), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_filter_gain(0.01f, 0.005f, NULL), AMR_ERR_ARG);
+}
+END_TEST
+
+/* A robot at rest measured at +a, -a, +a, ...: the estimate e' = e +
+ * K (z - e) settles on +-A with A = K a / (2 - K) (from A = -A + K (a + A)). */
+START_TEST(filter_attenuates_alternating_noise)
+{
+    const float K = 0.4f, a = 0.01f;
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 2u, K);
+    amr_pose_t est, pred;
+    for (int k = 0; k < 200; ++k) {
+        float s = (k % 2 == 0) ? a : -a;
+        amr_pose_t z = {1.0f + s, 2.0f - s, 0.5f + s};
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+        /* nothing was sent: nothing in flight, the prediction is the estimate */
+        ck_assert(memcmp(&est, &pred, sizeof est) == 0);
+        if (k == 0) {
+            ck_assert(memcmp(&est, &z, sizeof z) == 0); /* the first measurement as it is */
+        }
+    }
+    const double A = (double)K * a / (2.0 - K); /* the last measurement was -a */
+    ck_assert_double_eq_tol(est.x, 1.0 - A, 1e-6);
+    ck_assert_double_eq_tol(est.y, 2.0 + A, 1e-6);
+    ck_assert_double_eq_tol(est.theta, 0.5 - A, 1e-6);
+}
+END_TEST
+
+START_TEST(predictor_edge_cases)
+{
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 0u, 1.0f);
+    ck_assert_int_eq(amr_tracker_set_compensation(&tk, AMR_TRACKER_MAX_DELAY + 1u, 1.0f), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_set_compensation(&tk, 0u, 0.0f), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_set_compensation(&tk, 0u, 1.5f), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_set_compensation(&tk, 0u, NAN), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_set_compensation(NULL, 0u, 1.0f), AMR_ERR_ARG);
+    amr_pose_t bad = {NAN, 0.0f, 0.0f}, z = {1.0f, 2.0f, 3.0f}, est, pred;
+    ck_assert_int_eq(amr_tracker_predict(&tk, &bad, &est, &pred), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_predict(&tk, NULL, &est, &pred), AMR_ERR_ARG);
+    /* delay 0, filter 1: the measurement itself, twice */
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert(memcmp(&est, &z, sizeof z) == 0 && memcmp(&pred, &z, sizeof z) == 0);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL), AMR_OK);
+
+    /* the ring: more commands than it holds; the prediction goes through
+     * the last `delay` of them (computed here with the plant step) */
+    const uint32_t d = AMR_TRACKER_MAX_DELAY;
+    tracker_with(&tk, 1.0f, d, 1.0f);
+    amr_pose_t start = {0.0f, 0.0f, 0.0f};
+    ck_assert_int_eq(amr_tracker_predict(&tk, &start, NULL, &pred), AMR_OK);
+    amr_wheel_cmd_t sent[40];
+    for (uint32_t k = 0; k < 40; ++k) {
+        amr_traj_ref_t next = {0.01f * (float)(k + 1u), 0.002f * (float)(k * k % 7u), 0.0f,
+                               0.1f, 0.0f, 0.0f, false};
+        ck_assert_int_eq(amr_tracker_step(&tk, &start, &next, &sent[k]), AMR_OK);
+    }
+    amr_pose_t want = z;
+    for (uint32_t k = 40u - d; k < 40u; ++k) {
+        amr_plant_step(&want, sent[k].v_r, sent[k].v_l, 0.25f, 0.2f);
+    }
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert(memcmp(&pred, &want, sizeof want) == 0);
+    /* reset: nothing in flight any more (the motors were stopped) */
+    amr_tracker_reset(&tk);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert(memcmp(&pred, &z, sizeof z) == 0);
+}
+END_TEST
+
 /* The whole mission on the host port: a wall between start and goal. */
 START_TEST(mission_arrives_on_host_plant)
 {
@@ -235,6 +450,11 @@ static Suite *control_suite(void)
     TCase *u = tcase_create("tracking");
     tcase_set_timeout(u, 60);
     tcase_add_test(u, tracker_deadbeat_step);
+    tcase_add_test(u, predictor_converges_on_delayed_plant_analytic);
+    tcase_add_test(u, predictor_keeps_deadbeat_under_delay);
+    tcase_add_test(u, filter_gain_is_steady_state_kalman);
+    tcase_add_test(u, filter_attenuates_alternating_noise);
+    tcase_add_test(u, predictor_edge_cases);
     tcase_add_test(u, mission_arrives_on_host_plant);
     tcase_add_test(u, mission_unreachable_goal_faults);
     suite_add_tcase(s, u);

@@ -30,7 +30,14 @@ typedef struct {
     uint32_t replans, ticks;
 } drive_t;
 
-static drive_t drive(const hal_host_faults_t *f)
+/* The firmware's side of a run: tracker gain, compensated delay, filter. */
+typedef struct {
+    float gain;
+    uint32_t delay;
+    float filter;
+} fw_t;
+
+static drive_t drive_fw(const hal_host_faults_t *f, const fw_t *fw)
 {
     amr_map_t m;
     wall_map(&m);
@@ -38,6 +45,11 @@ static drive_t drive(const hal_host_faults_t *f)
     if (f != NULL) ck_assert_int_eq(hal_host_set_faults(&g_hal, f), AMR_OK);
     amr_mission_config_t cfg;
     amr_mission_config_default(&cfg, &m);
+    if (fw != NULL) {
+        cfg.tracker_gain = fw->gain;
+        cfg.actuation_delay = fw->delay;
+        cfg.pose_filter = fw->filter;
+    }
     ck_assert_int_eq(amr_mission_init(&g_m, &g_hal, &cfg), AMR_OK);
     ck_assert_int_eq(amr_mission_set_goal(&g_m, 8.0f, 2.0f), AMR_OK);
     drive_t d = {amr_mission_step(&g_m), 0, 1e9f, 0, 0, 0, 0};
@@ -58,13 +70,23 @@ static drive_t drive(const hal_host_faults_t *f)
     return d;
 }
 
-static void arrives(const hal_host_faults_t *f)
+static drive_t drive(const hal_host_faults_t *f)
 {
-    drive_t d = drive(f);
+    return drive_fw(f, NULL);
+}
+
+static void arrives_fw(const hal_host_faults_t *f, const fw_t *fw)
+{
+    drive_t d = drive_fw(f, fw);
     ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
     ck_assert_float_le(d.final_error, 0.10f);
     ck_assert_msg(d.min_clearance >= 0.15f - 1e-5f, "true driven path at clearance %.5f",
                   (double)d.min_clearance);
+}
+
+static void arrives(const hal_host_faults_t *f)
+{
+    arrives_fw(f, NULL);
 }
 
 START_TEST(slip_alone_arrives_clear)
@@ -102,6 +124,52 @@ START_TEST(saturate_alone_arrives_clear)
     f.saturate = 0.35f;
     f.seed = 4;
     arrives(&f);
+}
+END_TEST
+
+/* Commands acting 1 or 2 periods late, the tracker told so: deadbeat
+ * again, the same arrival as without delay (d periods later). Told
+ * nothing (delay 0), the deadbeat loop is unstable and does not arrive
+ * cleanly. */
+START_TEST(delay_compensated_arrives_clear)
+{
+    drive_t ref = drive(NULL);
+    ck_assert_int_eq(ref.st, AMR_MISSION_ARRIVED);
+    for (uint32_t n = 1; n <= 2; ++n) {
+        hal_host_faults_t f = {0};
+        f.delay = n;
+        f.seed = 5;
+        fw_t fw = {1.0f, n, 1.0f};
+        drive_t d = drive_fw(&f, &fw);
+        ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
+        ck_assert_uint_eq(d.replans, 0);
+        ck_assert_uint_eq(d.ticks, ref.ticks + n);
+        ck_assert_float_le(d.final_error, 1e-4f);
+        ck_assert_msg(d.min_clearance >= 0.15f - 1e-5f, "delay %u: clearance %.5f", (unsigned)n,
+                      (double)d.min_clearance);
+        fw.delay = 0; /* not compensated */
+        d = drive_fw(&f, &fw);
+        ck_assert_msg(d.st != AMR_MISSION_ARRIVED || d.replans > 0 || d.min_clearance < 0.15f,
+                      "delay %u uncompensated: arrived cleanly", (unsigned)n);
+    }
+}
+END_TEST
+
+/* Pose noise 0.01 m (0.04 rad) with the Kalman weight of that sensor
+ * against 5 mm of model error per period, with delay 2 on top. */
+START_TEST(noise_filtered_arrives_clear)
+{
+    float k = 0.0f;
+    ck_assert_int_eq(amr_tracker_filter_gain(0.01f, 0.005f, &k), AMR_OK);
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        hal_host_faults_t f = {0};
+        f.noise_xy = 0.01f;
+        f.noise_theta = 0.04f;
+        f.delay = 2;
+        f.seed = seed;
+        fw_t fw = {0.5f, 2u, k};
+        arrives_fw(&f, &fw);
+    }
 }
 END_TEST
 
@@ -187,6 +255,8 @@ static Suite *faults_suite(void)
     tcase_add_test(t, noise_alone_arrives_clear);
     tcase_add_test(t, drop_alone_arrives_clear);
     tcase_add_test(t, saturate_alone_arrives_clear);
+    tcase_add_test(t, delay_compensated_arrives_clear);
+    tcase_add_test(t, noise_filtered_arrives_clear);
     tcase_add_test(t, watchdog_stops_after_two_periods);
     tcase_add_test(t, delayed_command_still_arrives);
     tcase_add_test(t, same_fault_seed_same_run);

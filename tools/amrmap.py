@@ -84,6 +84,8 @@ def _read_pgm(path: str) -> tuple[np.ndarray, int]:
         raise ValueError(f"{path}: bad size {width} x {height}")
     if magic == b"P5":
         pos += 1  # the single whitespace before the raster
+        if len(data) - pos < width * height:
+            raise ValueError(f"{path}: truncated raster")
         raster = np.frombuffer(data, dtype=np.uint8, count=width * height, offset=pos)
         if raster.size != width * height:
             raise ValueError(f"{path}: truncated raster")

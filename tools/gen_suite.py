@@ -405,6 +405,49 @@ def write_case_a(out_dir: str) -> dict:
     return out
 
 
+# The target's budget map (docs/target_budget.md): the largest map the
+# firmware's RAM budget is sized for, 256 x 256 cells at 0.05 m (12.8 m
+# square): a warehouse with an outer wall, four rows of shelves with
+# cross-aisles and a loading bay, start and goal at opposite corners.
+WAREHOUSE_SIDE = 256
+WAREHOUSE_START = (0.8, 0.8)
+WAREHOUSE_GOAL = (12.0, 12.0)
+
+
+def warehouse_rects() -> list[tuple[float, float, float, float]]:
+    """Obstacles of the 256 x 256 warehouse, rectangles in metres."""
+    side = WAREHOUSE_SIDE * RES
+    rects = [(0.0, 0.0, side, 0.15), (0.0, side - 0.15, side, side),
+             (0.0, 0.0, 0.15, side), (side - 0.15, 0.0, side, side)]
+    for row, y in enumerate((2.4, 4.8, 7.2, 9.6)):
+        x = 1.6 if row % 2 == 0 else 2.4
+        while x + 2.0 <= side - 1.6:
+            rects.append((x, y, x + 2.0, y + 0.6))
+            x += 2.0 + (1.2 if row % 2 == 0 else 1.6)
+    rects.append((5.0, 10.9, 5.6, side - 0.15))   # loading bay wall
+    rects.append((8.0, 0.15, 8.6, 1.7))           # pillar by the south wall
+    return rects
+
+
+def warehouse_map() -> amrmap.GridMap:
+    """The 256 x 256 budget map."""
+    occ = np.zeros((WAREHOUSE_SIDE, WAREHOUSE_SIDE), dtype=bool)
+    for rect in warehouse_rects():
+        _paint_m(occ, rect)
+    return amrmap.GridMap(occ, RES, (0.0, 0.0))
+
+
+def write_warehouse(out_dir: str) -> dict:
+    """Write warehouse_256.yaml/.pgm into out_dir; returns L* at c = 0.15."""
+    gmap = warehouse_map()
+    os.makedirs(out_dir, exist_ok=True)
+    amrmap.save_map(os.path.join(out_dir, "warehouse_256.yaml"), gmap)
+    r = refpath.reference_path(gmap.occ, gmap.resolution, gmap.origin, 0.15,
+                               WAREHOUSE_START, WAREHOUSE_GOAL)
+    return {"start": WAREHOUSE_START, "goal": WAREHOUSE_GOAL,
+            "c=0.15": {"length": r.length, "lower": r.lower, "upper": r.upper}}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """CLI."""
     ap = argparse.ArgumentParser(description="Generate a seeded suite of benchmark maps with "
@@ -416,7 +459,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--clearances", default="0,0.15", help="comma list in metres (default 0,0.15)")
     ap.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
     ap.add_argument("--case-a", metavar="DIR", help="write case_a.yaml/.pgm into DIR and print L*")
+    ap.add_argument("--warehouse", metavar="DIR",
+                    help="write the 256 x 256 budget map warehouse_256.yaml/.pgm into DIR and print L*")
     args = ap.parse_args(argv)
+    if args.warehouse:
+        print(json.dumps(write_warehouse(args.warehouse), indent=1))
+        return 0
     if args.case_a:
         print(json.dumps(write_case_a(args.case_a), indent=1))
         return 0

@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 """Robustness of `amr_sim run` under plant faults (docs/robustness.md).
 
-For each fault (none, slip 0.1, noise 0.01 m, drop 0.2, delay 1, saturate
-0.35 m/s) Case A is driven with --fault-seed 1..N (the planner seed stays 1,
-so every run drives the same plan and only the fault streams vary). A run
+For each fault (none, slip 0.1, noise 0.01 and 0.02 m, drop 0.2, delay 1,
+2 and 5, saturate 0.35 m/s), then for ablations (the delay not compensated,
+the noise not filtered) and combinations of faults, Case A is driven with
+--fault-seed 1..N (the planner seed stays 1, so every run drives the same
+plan and only the fault streams vary). The firmware is told what a
+commissioned robot knows: its actuation delay (amr_sim's default
+--actuation-delay is the injected one) and its pose sensor's noise (the
+default --pose-filter is the Kalman weight of that noise). A run
 counts as arrived when the true final error is within --tolerance (0.10 m).
 Collisions are checked twice: the simulator's own `driven_collision_free`,
 and independently the true driven path (AMR0/TRUTH, read from the run's LCM
@@ -31,14 +36,52 @@ import amrlog  # noqa: E402
 import amrmap  # noqa: E402
 import refpath  # noqa: E402
 
-FAULTS: list[tuple[str, list[str]]] = [
-    ("none", []),
-    ("slip 0.1", ["slip=0.1"]),
-    ("noise 0.01 m", ["noise=0.01"]),
-    ("drop 0.2", ["drop=0.2"]),
-    ("delay 1", ["delay=1"]),
-    ("saturate 0.35", ["saturate=0.35"]),
+# (row name, --fault specs, other amr_sim run arguments)
+Case = tuple[str, list[str], list[str]]
+FAULTS: list[Case] = [
+    ("none", [], []),
+    ("slip 0.1", ["slip=0.1"], []),
+    ("noise 0.01 m", ["noise=0.01"], []),
+    ("noise 0.02 m", ["noise=0.02"], []),
+    ("drop 0.2", ["drop=0.2"], []),
+    ("delay 1", ["delay=1"], []),
+    ("delay 2", ["delay=2"], []),
+    ("delay 5", ["delay=5"], []),
+    ("saturate 0.35", ["saturate=0.35"], []),
 ]
+# What the compensation buys (the same faults, the firmware not told), and
+# faults together.
+MORE: list[Case] = [
+    ("delay 1, not compensated", ["delay=1"], ["--actuation-delay", "0"]),
+    ("delay 2, not compensated", ["delay=2"], ["--actuation-delay", "0"]),
+    ("noise 0.01 m, not filtered", ["noise=0.01"], ["--pose-filter", "1"]),
+    ("noise 0.01 m + delay 2", ["noise=0.01", "delay=2"], []),
+    ("slip 0.1 + delay 2", ["slip=0.1", "delay=2"], []),
+    ("noise 0.01 m + slip 0.1", ["noise=0.01", "slip=0.1"], []),
+    ("drop 0.2 + delay 1", ["drop=0.2", "delay=1"], []),
+    ("drop 0.2 + noise 0.01 m", ["drop=0.2", "noise=0.01"], []),
+    ("saturate 0.35 + delay 2", ["saturate=0.35", "delay=2"], []),
+]
+# Why a row of MORE does not arrive cleanly (docs/robustness.md).
+WHY: dict[str, str] = {
+    "delay 1, not compensated": "the deadbeat loop e' = e - g e_prev under one period of delay "
+    "oscillates; the robot drifts, replans and faults after 10 replans (expected: this row is "
+    "the problem the predictor solves)",
+    "delay 2, not compensated": "as above, with two periods",
+    "noise 0.01 m, not filtered": "the tracker chases the raw noise; where the reference "
+    "waits for the robot (hold) the chord to it is a few cm long and its direction is mostly "
+    "noise, so the robot turns towards noise and leaves the path",
+    "drop 0.2 + delay 1": "the predictor integrates the commands in flight as sent; a lost "
+    "one is not driven (the motors hold the previous one, then stop), so the prediction is "
+    "wrong by that command's motion until the measurement d periods later shows it",
+    "drop 0.2 + noise 0.01 m": "the filter's prior assumes the command was driven; after a "
+    "lost command the estimate runs ahead of the robot and the filter (weight 0.39) takes "
+    "several periods to pull it back",
+    "saturate 0.35 + delay 2": "the motors deliver less than commanded (0.35 of the "
+    "trajectory's 0.6 m/s wheel speed) and, in turns, a different curvature; the predictor "
+    "integrates the commanded speeds over the two periods in flight and is wrong by up to "
+    "0.1 m",
+}
 # Tracker gain under faults: half the pose error per period (see run --help).
 TRACKER_GAIN = 0.5
 
@@ -56,13 +99,15 @@ class Row:
     replans: int = 0
     collisions_sim: int = 0
     collisions_ref: int = 0
+    actuation_delay: int = 0
+    pose_filter: float = 1.0
     failures: list[str] = field(default_factory=list)
 
 
-def run_one(sim: str, specs: Sequence[str], seed: int, log: str) -> dict:
+def run_one(sim: str, specs: Sequence[str], extra: Sequence[str], seed: int, log: str) -> dict:
     """One `amr_sim run` on Case A; returns its JSON summary."""
     args = [sim, "run", *CASE_A, "--lcm-url", "none", "--log", log, "--fault-seed", str(seed),
-            "--tracker-gain", str(TRACKER_GAIN)]
+            "--tracker-gain", str(TRACKER_GAIN), *extra]
     for s in specs:
         args += ["--fault", s]
     p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=False)
@@ -80,15 +125,17 @@ def truth_path_clear(log: str, gmap: amrmap.GridMap, clearance: float) -> tuple[
     return refpath.check_path(gmap.occ, gmap.resolution, gmap.origin, clearance - 1e-5, pts)
 
 
-def evaluate(sim: str, seeds: int, tolerance: float) -> list[Row]:
+def evaluate(sim: str, seeds: int, tolerance: float, cases: Sequence[Case]) -> list[Row]:
     gmap = amrmap.load_map(os.path.join(ROOT, "maps/case_a.yaml"))
     rows: list[Row] = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, specs in FAULTS:
+        for name, specs, extra in cases:
             row = Row(fault=name)
             for seed in range(1, seeds + 1):
                 log = os.path.join(tmp, f"run_{seed}.lcm")
-                d = run_one(sim, specs, seed, log)
+                d = run_one(sim, specs, extra, seed, log)
+                row.actuation_delay = int(d["faults"]["actuation_delay"])
+                row.pose_filter = float(d["faults"]["pose_filter"])
                 row.runs += 1
                 fe = float(d["final_error"])
                 ok = d["state"] == "arrived" and fe <= tolerance
@@ -106,7 +153,65 @@ def evaluate(sim: str, seeds: int, tolerance: float) -> list[Row]:
     return rows
 
 
-def markdown(rows: Sequence[Row], seeds: int, tolerance: float, command: str) -> str:
+def table(rows: Sequence[Row]) -> list[str]:
+    out = [
+        "| fault | runs | arrived | max final error (m) | max cross-track (m) | replans "
+        "| collisions (sim / ref) | compensated delay | filter weight |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        out.append(f"| {r.fault} | {r.runs} | {r.arrived} | {r.max_final_error:.4f} | "
+                   f"{r.max_cross_track:.4f} | {r.replans} | {r.collisions_sim} / "
+                   f"{r.collisions_ref} | {r.actuation_delay} | {r.pose_filter:.3f} |")
+    return out
+
+
+def clean(r: Row) -> bool:
+    return r.arrived == r.runs and r.collisions_sim == 0 and r.collisions_ref == 0
+
+
+DESIGN = """\
+## What the firmware does about each fault
+
+- **Delay** (`--fault delay=N`: a wheel command acts N periods after it was
+  sent). The tracker predicts, Smith-predictor style, the pose at which the
+  coming command will start to act: the estimate of the present pose driven
+  through the plant model (Eqs. 3-5) by the N commands it sent that are still
+  in flight (`amr_tracker_predict`), and computes the command from that pose.
+  On an exact plant without noise the loop is deadbeat again: the robot drives
+  the reference exactly, N periods later (`predictor_keeps_deadbeat_under_delay`
+  in `tests/test_control.c`, `delay_compensated_arrives_clear` in
+  `tests/test_faults.c`). The delay is a property of the drive chain that is
+  measured when the robot is commissioned, so it is configuration
+  (`actuation_delay` in the mission config, 0 .. `AMR_TRACKER_MAX_DELAY` = 5);
+  `amr_sim run` passes the injected delay unless `--actuation-delay` says
+  otherwise. It is not estimated on line.
+- **Pose noise** (`--fault noise=S`: std S m on x and y, S/L rad on the
+  heading). The estimate is a fixed-gain (steady-state Kalman) filter of the
+  measurement against the pose predicted from the commands sent: weight
+  K = (-l + sqrt(l^2 + 4 l)) / 2, l = (0.005 m / S)^2, i.e. the sensor's
+  noise (from its data sheet) against 5 mm per period of model error; 0.39 at
+  S = 0.01 m, 1 (no filter) without noise. The unfiltered row shows why: the
+  mission lets the reference wait while the robot is 4 cm behind it, and the
+  chord to a waiting reference is a few cm long, so its direction is mostly
+  noise and the deadbeat turn to it spun the robot off the path (seed 2: 6 cm
+  cross-track, through the 3 cm tracking margin into the clearance). The
+  tracking margin is not widened and the check is the same.
+- **Slip, drop, saturation**: not modelled by the firmware; the feedback
+  (gain 0.5), the hold of the reference and the motor-side watchdog absorb
+  them.
+- **A replan that starts inside the clearance** is still refused (the mission
+  faults). Backing out first is what a robotics engineer would expect from a
+  robot that only grazed the clearance zone, but with the compensation no run
+  in these tables replans from there, and a back-out path breaks the
+  clearance contract of DESIGN.md section 2 on its first segment, which the
+  trajectory builder and the driven-path check would then have to allow; left
+  for a later issue.
+"""
+
+
+def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: float,
+             command: str) -> str:
     out = [
         "# Robustness under plant faults",
         "",
@@ -122,21 +227,31 @@ def markdown(rows: Sequence[Row], seeds: int, tolerance: float, command: str) ->
         f"Arrived: the mission reached ARRIVED and the true final error is at most "
         f"{tolerance:.2f} m. Collisions: runs whose true driven path breaks the clearance, "
         "by `driven_collision_free` (sim) / by `refpath.check_path` on the AMR0/TRUTH "
-        "poses of the run's LCM log (ref). Replans: total over the runs.",
+        "poses of the run's LCM log (ref). Replans: total over the runs. Compensated delay "
+        "and filter weight: what the firmware was told (`--actuation-delay`, "
+        "`--pose-filter`; by default the injected delay and the Kalman weight of the "
+        "injected noise, see below).",
         "",
-        "| fault | runs | arrived | max final error (m) | max cross-track (m) | replans | collisions (sim / ref) |",
-        "|---|---|---|---|---|---|---|",
+        "## Each fault alone",
+        "",
+        *table(rows),
+        "",
+        "## Without the compensation, and faults together",
+        "",
+        *table(more),
     ]
-    for r in rows:
-        out.append(f"| {r.fault} | {r.runs} | {r.arrived} | {r.max_final_error:.4f} | "
-                   f"{r.max_cross_track:.4f} | {r.replans} | {r.collisions_sim} / {r.collisions_ref} |")
-    fails = [r for r in rows if r.failures]
-    if fails:
-        out += ["", "## Runs that did not arrive", ""]
-        for r in fails:
-            out.append(f"- {r.fault}: " + "; ".join(r.failures[:5])
-                       + (f"; ... ({len(r.failures)} in all)" if len(r.failures) > 5 else ""))
-    return "\n".join(out) + "\n"
+    bad = [r for r in list(rows) + list(more) if not clean(r)]
+    if bad:
+        out += ["", "### Why these rows do not arrive cleanly", ""]
+        for r in bad:
+            why = WHY.get(r.fault, "not explained: a regression")
+            runs = "; ".join(r.failures[:3]) + (f"; ... ({len(r.failures)} in all)"
+                                                if len(r.failures) > 3 else "")
+            out.append(f"- **{r.fault}** ({r.arrived}/{r.runs} arrived, "
+                       f"{r.collisions_sim} colliding): {why}."
+                       + (f" Not arrived: {runs}." if runs else ""))
+    out += ["", DESIGN]
+    return "\n".join(out).rstrip("\n") + "\n"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -150,10 +265,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.seeds < 1:
         ap.error("--seeds: must be >= 1")
-    rows = evaluate(a.sim, a.seeds, a.tolerance)
+    rows = evaluate(a.sim, a.seeds, a.tolerance, FAULTS)
+    more = evaluate(a.sim, a.seeds, a.tolerance, MORE)
     cmd = ("PYTHONPATH=build/host-release/lcmtypes .venv/bin/python tools/robustness.py"
            + ("" if a.seeds == 20 else f" --seeds {a.seeds}"))
-    text = markdown(rows, a.seeds, a.tolerance, cmd)
+    text = markdown(rows, more, a.seeds, a.tolerance, cmd)
     if a.out == "-":
         sys.stdout.write(text)
     else:

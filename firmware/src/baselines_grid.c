@@ -110,9 +110,14 @@ static float heuristic(const amr_grid_ws_t *w, uint32_t id)
 }
 
 /* --- binary min-heap on f = g + h, ties to the larger g --- */
-static bool before(const amr_grid_ws_t *w, uint32_t a, uint32_t b)
+static float f_of(const amr_grid_ws_t *w, uint32_t id)
 {
-    float fa = w->g[a] + heuristic(w, a), fb = w->g[b] + heuristic(w, b);
+    return w->g[id] + heuristic(w, id);
+}
+
+/* a (f = fa) before b? The sifted node's f is computed once per sift. */
+static bool before_f(const amr_grid_ws_t *w, uint32_t a, float fa, uint32_t b, float fb)
+{
     return fa < fb || (fa == fb && w->g[a] > w->g[b]);
 }
 
@@ -125,9 +130,10 @@ static void heap_set(amr_grid_ws_t *w, uint32_t i, uint32_t id)
 static void sift_up(amr_grid_ws_t *w, uint32_t i)
 {
     uint32_t id = w->heap[i];
+    const float fid = f_of(w, id);
     while (i > 0) {
         uint32_t up = (i - 1u) / 2u;
-        if (!before(w, id, w->heap[up])) {
+        if (!before_f(w, id, fid, w->heap[up], f_of(w, w->heap[up]))) {
             break;
         }
         heap_set(w, i, w->heap[up]);
@@ -139,15 +145,21 @@ static void sift_up(amr_grid_ws_t *w, uint32_t i)
 static void sift_down(amr_grid_ws_t *w, uint32_t i)
 {
     uint32_t id = w->heap[i];
+    const float fid = f_of(w, id);
     for (;;) {
         uint32_t l = 2u * i + 1u, r = l + 1u, m = l;
         if (l >= w->heap_len) {
             break;
         }
-        if (r < w->heap_len && before(w, w->heap[r], w->heap[l])) {
-            m = r;
+        float fm = f_of(w, w->heap[l]);
+        if (r < w->heap_len) {
+            float fr = f_of(w, w->heap[r]);
+            if (before_f(w, w->heap[r], fr, w->heap[l], fm)) {
+                m = r;
+                fm = fr;
+            }
         }
-        if (!before(w, w->heap[m], id)) {
+        if (!before_f(w, w->heap[m], fm, id, fid)) {
             break;
         }
         heap_set(w, i, w->heap[m]);

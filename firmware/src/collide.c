@@ -147,25 +147,12 @@ static bool disc_inside(const amr_map_t *map, float x, float y, float c)
            y >= c - tol && y <= amr_map_height_m(map) - c + tol;
 }
 
-uint32_t amr_segment_violations(const amr_map_t *map, float ax, float ay, float bx,
-                                float by, float c, uint32_t max_count)
+/* c <= AMR_COLLIDE_TOL: the edge rule of cell_violates needs every
+ * occupied cell of the band, so the band is walked a byte at a time. The
+ * endpoints are map-relative metres, inside the map. */
+static uint32_t violations_edge_rule(const amr_map_t *map, float ax, float ay, float bx,
+                                     float by, float c, uint32_t max_count)
 {
-    if (max_count == 0) {
-        return 0;
-    }
-    if (!(c >= 0.0f)) {
-        return max_count; /* NaN or negative clearance: nothing is free */
-    }
-    /* Map-relative metres. */
-    ax -= map->origin_x;
-    bx -= map->origin_x;
-    ay -= map->origin_y;
-    by -= map->origin_y;
-    if (!disc_inside(map, ax, ay, c) || !disc_inside(map, bx, by, c)) {
-        /* The map is convex, so the endpoints decide; the interior cells
-         * are not examined (the segment is rejected anyway). */
-        return 1;
-    }
     const float inv = 1.0f / map->resolution;
     const float cr = c * inv + 1e-3f; /* clearance in cells, with margin */
     const float u0 = ax * inv, v0 = ay * inv, u1 = bx * inv, v1 = by * inv;
@@ -215,6 +202,338 @@ uint32_t amr_segment_violations(const amr_map_t *map, float ax, float ay, float 
         }
     }
     return count;
+}
+
+/* Index of the lowest set bit of w != 0. */
+static uint32_t lowest_bit(uint64_t w)
+{
+#if defined(__GNUC__)
+    return (uint32_t)__builtin_ctzll(w);
+#else
+    uint32_t i = 0;
+    while (!(w & 1u)) {
+        w >>= 1;
+        ++i;
+    }
+    return i;
+#endif
+}
+
+/* floorf for |v| well inside the int32 range, without a libm call. */
+static int32_t floor_small(float v)
+{
+    int32_t i = (int32_t)v;
+    return i - ((float)i > v ? 1 : 0);
+}
+
+/* Kept out of line so that the row walk below keeps its state in
+ * registers: occupied cells are the rare case. */
+#if defined(__GNUC__)
+#define AMR_COLD __attribute__((noinline))
+#else
+#define AMR_COLD
+#endif
+
+/* One segment against the occupied cells of one row, in cell units
+ * (u = x / res, v = y / res) from the segment's start A = (u0, v0). */
+typedef struct {
+    const amr_map_t *map;
+    float ax, ay, bx, by, c; /* map-relative metres, for cell_violates */
+    float u0, v0, du, dv, dd;
+    float hs;                /* (|du| + |dv|) / 2: a unit square's half extent along d or n */
+    float zone;              /* margin on dot products for the zone tests */
+    float line_yes, line_no; /* |cross| thresholds (middle zone) */
+    float pt_yes, pt_no;     /* squared point-box thresholds (end zones) */
+    float no2, yes2;         /* squared centre-distance thresholds (straddling squares) */
+} seg_cells_t;
+
+/* Squared distance from point (px, py) to the unit square at (cx, cy). */
+static float point_cell_d2(float px, float py, float cx, float cy)
+{
+    float ex = maxf(maxf(cx - px, px - (cx + 1.0f)), 0.0f);
+    float ey = maxf(maxf(cy - py, py - (cy + 1.0f)), 0.0f);
+    return ex * ex + ey * ey;
+}
+
+/* Does occupied cell (cx, iy) come within r of the segment? Decided from
+ * exact geometry when unambiguous with the margin eps (built into the
+ * thresholds), else by cell_violates. With w the square's centre minus A,
+ * dot = w.d and cross = w x d, the square's points have dot within
+ * dot +- hs: when all of them project inside the segment, its distance to
+ * the segment is its distance to the line, (|cross| - hs) / |d|; when all
+ * project before A (after B), it is its distance to A (B). Squares across
+ * those lines are decided from the centre (within sqrt(1/2) < 0.70711 of
+ * every point of the square, and holding the disc of radius 1/2). */
+static bool cell_hit(const seg_cells_t *g, int32_t cx, int32_t iy)
+{
+    float wx = (float)cx + 0.5f - g->u0, wy = (float)iy + 0.5f - g->v0;
+    float dot = wx * g->du + wy * g->dv;
+    if (dot - g->hs > g->zone && dot + g->hs < g->dd - g->zone) {
+        float cr = fabsf(wx * g->dv - wy * g->du);
+        if (cr < g->line_yes) {
+            return true;
+        }
+        if (cr >= g->line_no) {
+            return false;
+        }
+    } else if (dot + g->hs < -g->zone || dot - g->hs > g->dd + g->zone) {
+        bool at_a = dot + g->hs < -g->zone;
+        float px = at_a ? g->u0 : g->u0 + g->du, py = at_a ? g->v0 : g->v0 + g->dv;
+        float d2 = point_cell_d2(px, py, (float)cx, (float)iy);
+        if (d2 < g->pt_yes) {
+            return true;
+        }
+        if (d2 >= g->pt_no) {
+            return false;
+        }
+    } else {
+        /* Squared centre distance as num / den, den > 0. */
+        float num, den = 1.0f;
+        if (dot <= 0.0f) {
+            num = wx * wx + wy * wy;
+        } else if (dot >= g->dd) {
+            float ex = wx - g->du, ey = wy - g->dv;
+            num = ex * ex + ey * ey;
+        } else {
+            float cr = wx * g->dv - wy * g->du;
+            num = cr * cr;
+            den = g->dd;
+        }
+        if (num >= g->no2 * den) {
+            return false;
+        }
+        if (num < g->yes2 * den) {
+            return true;
+        }
+    }
+    return cell_violates(g->map, cx, iy, g->ax, g->ay, g->bx, g->by, g->c);
+}
+
+/* Violating cells among the occupied cells cx0 + j (bit j of word set) of
+ * row iy, counted up to need. */
+static AMR_COLD uint32_t word_hits(const seg_cells_t *g, uint64_t word, int32_t cx0, int32_t iy,
+                                   uint32_t need)
+{
+    uint32_t n = 0;
+    do {
+        int32_t cx = cx0 + (int32_t)lowest_bit(word);
+        word &= word - 1u;
+        if (cell_hit(g, cx, iy) && ++n >= need) {
+            break;
+        }
+    } while (word != 0u);
+    return n;
+}
+
+/* The walk over the candidate cells of a segment's band, a row at a time:
+ * in row iy the candidates are x in [x0 + k iy + klo, x0 + k iy + khi]
+ * cut to [xlo, xhi] (xlo > -1); bit .. end (inclusive) is what is left of
+ * the present row. Maps of at least 8 bytes: words are read whole from
+ * bits[min(byte, nbytes - 8)]. */
+typedef struct {
+    const uint8_t *bits;
+    uint32_t nbytes, w;
+    int32_t iy, iy_hi;
+    uint32_t row, bit, end;
+    float x0, k, klo, khi, xlo, xhi;
+} band_walk_t;
+
+/* The next word of occupied candidate cells (bit j: cell *cx0 + j of row
+ * *iy), or 0 when the band is done. No calls inside, so the walk stays in
+ * registers. */
+static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
+{
+    const uint8_t *bits = bw->bits;
+    const uint32_t w = bw->w, last = bw->nbytes - 8u;
+    const int32_t wmax = (int32_t)w - 1;
+    const float x0 = bw->x0, k = bw->k, klo = bw->klo, khi = bw->khi;
+    const float xlo = bw->xlo, xhi = bw->xhi;
+    int32_t iy = bw->iy;
+    const int32_t iy_hi = bw->iy_hi;
+    uint32_t row = bw->row, bit = bw->bit, end = bw->end;
+    for (;;) {
+        while (bit > end) {
+            if (++iy > iy_hi) {
+                bw->iy = iy;
+                bw->bit = 1;
+                bw->end = 0;
+                return 0;
+            }
+            row += w;
+            float xs = x0 + k * (float)iy;
+            float lo = maxf(xs + klo, xlo), hi = minf(xs + khi, xhi);
+            if (!(lo <= hi)) {
+                continue;
+            }
+            /* Cells floor(lo) .. floor(hi) within the map. lo > -1, so
+             * truncation is floor or (for lo in (-1, 0)) cell 0; hi >= lo. */
+            int32_t ilo = (int32_t)lo, ihi = (int32_t)hi;
+            ilo = ilo < wmax ? ilo : wmax;
+            ihi = ihi < wmax ? ihi : wmax;
+            bit = row + (uint32_t)ilo;
+            end = row + (uint32_t)ihi;
+        }
+        uint32_t byte = bit >> 3;
+        byte = byte < last ? byte : last;
+        const uint8_t *p = bits + byte;
+        uint32_t off = bit - 8u * byte; /* 0 .. 63 */
+        uint64_t word = ((uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 |
+                         (uint64_t)p[3] << 24 | (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 |
+                         (uint64_t)p[6] << 48 | (uint64_t)p[7] << 56) >> off;
+        uint32_t span = 64u - off, left = end - bit; /* bits after the first */
+        if (left < span) {
+            word &= ~(uint64_t)0 >> (63u - left);
+            span = left + 1u;
+        }
+        uint32_t first = bit;
+        bit += span;
+        if (word != 0u) {
+            bw->iy = iy;
+            bw->row = row;
+            bw->bit = bit;
+            bw->end = end;
+            *cx0 = (int32_t)(first - row);
+            *iy_out = iy;
+            return word;
+        }
+    }
+}
+
+/* The same walk for maps of fewer than 8 bytes (at most 63 cells): one
+ * cell at a time. */
+static uint64_t band_next_small(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
+{
+    for (;;) {
+        while (bw->bit > bw->end) {
+            if (++bw->iy > bw->iy_hi) {
+                return 0;
+            }
+            bw->row += bw->w;
+            float xs = bw->x0 + bw->k * (float)bw->iy;
+            float lo = maxf(xs + bw->klo, bw->xlo), hi = minf(xs + bw->khi, bw->xhi);
+            if (!(lo <= hi)) {
+                continue;
+            }
+            int32_t ilo = (int32_t)lo, ihi = (int32_t)hi, wmax = (int32_t)bw->w - 1;
+            bw->bit = bw->row + (uint32_t)(ilo < wmax ? ilo : wmax);
+            bw->end = bw->row + (uint32_t)(ihi < wmax ? ihi : wmax);
+        }
+        uint32_t b = bw->bit++;
+        if ((bw->bits[b >> 3] >> (b & 7u)) & 1u) {
+            *cx0 = (int32_t)(b - bw->row);
+            *iy_out = bw->iy;
+            return 1u;
+        }
+    }
+}
+
+/* c > AMR_COLLIDE_TOL: the cells of the band are found a row at a time
+ * from the capsule's geometry in cell units (band_next), and each occupied
+ * one is decided by word_hits with a margin eps far above the rounding of
+ * either computation. The count is therefore the one the exact test gives
+ * on every cell of the band (tests/test_collide.c compares it with a
+ * brute-force reference). Endpoints: map-relative metres, inside the map. */
+static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, float bx,
+                                     float by, float c, uint32_t max_count)
+{
+    seg_cells_t g;
+    const float inv = 1.0f / map->resolution;
+    const float u0 = ax * inv, v0 = ay * inv, u1 = bx * inv, v1 = by * inv;
+    const float du = u1 - u0, dv = v1 - v0;
+    const float r = (c - AMR_COLLIDE_TOL) * inv; /* violation: closer than r cells */
+    float mag = maxf(maxf(fabsf(u0), fabsf(u1)), maxf(fabsf(v0), fabsf(v1))) + r + 2.0f;
+    const float eps = 1e-3f + 2e-5f * mag; /* float32 rounding here is < 1e-6 mag */
+    const float rout = r + eps;
+    const float t_no = r + 0.70711f + eps, t_yes = r + 0.5f - eps;
+    const float dd = du * du + dv * dv;
+    g.map = map;
+    g.ax = ax;
+    g.ay = ay;
+    g.bx = bx;
+    g.by = by;
+    g.c = c;
+    g.u0 = u0;
+    g.v0 = v0;
+    g.du = du;
+    g.dv = dv;
+    g.dd = dd;
+    g.no2 = t_no * t_no;
+    g.yes2 = t_yes * t_yes;
+    const float len = sqrtf(dd);
+    g.hs = 0.5f * (fabsf(du) + fabsf(dv));
+    g.zone = 1e-5f * mag * (len + 1.0f);
+    g.line_yes = r > eps ? (r - eps) * len + g.hs : -1.0f; /* none sure below eps */
+    g.line_no = rout * len + g.hs;
+    g.pt_yes = r > eps ? (r - eps) * (r - eps) : -1.0f;
+    g.pt_no = rout * rout;
+
+    /* Candidates: the capsule's bounding box, cut (when the segment is not
+     * horizontal) by the strip of the infinite line at distance rout, both
+     * widened beyond any rounding. */
+    band_walk_t bw;
+    bw.bits = map->bits;
+    bw.nbytes = (uint32_t)AMR_MAP_BYTES(map->width, map->height);
+    bw.w = map->width;
+    bw.xlo = maxf(minf(u0, u1) - rout, -0.5f); /* > -1 (band_next); cells start at 0 */
+    bw.xhi = maxf(u0, u1) + rout;
+    bw.k = 0.0f;
+    bw.x0 = 0.0f;
+    bw.klo = -1e30f;
+    bw.khi = 1e30f;
+    if (dv != 0.0f) {
+        float k = du / dv;
+        float half_w = rout * len / fabsf(dv) + eps + 1e-6f * (1.0f + fabsf(k)) * mag;
+        bw.k = k;
+        bw.x0 = u0 - k * v0;
+        bw.klo = minf(k, 0.0f) - half_w;
+        bw.khi = maxf(k, 0.0f) + half_w;
+    }
+    const int32_t h = (int32_t)map->height;
+    int32_t iy_lo = floor_small(maxf(minf(v0, v1) - rout, -1.0f));
+    int32_t iy_hi = floor_small(minf(maxf(v0, v1) + rout, (float)h));
+    if (iy_lo < 0) iy_lo = 0;
+    if (iy_hi > h - 1) iy_hi = h - 1;
+    bw.iy = iy_lo - 1; /* band_next starts with row iy_lo */
+    bw.iy_hi = iy_hi;
+    bw.row = (uint32_t)(iy_lo - 1) * bw.w; /* wraps for iy_lo = 0; += w undoes it */
+    bw.bit = 1;
+    bw.end = 0;
+    uint32_t count = 0;
+    int32_t cx0 = 0, iy = 0;
+    uint64_t word;
+    const bool small = bw.nbytes < 8u;
+    while ((word = small ? band_next_small(&bw, &cx0, &iy) : band_next(&bw, &cx0, &iy)) != 0u) {
+        count += word_hits(&g, word, cx0, iy, max_count - count);
+        if (count >= max_count) {
+            return count;
+        }
+    }
+    return count;
+}
+
+uint32_t amr_segment_violations(const amr_map_t *map, float ax, float ay, float bx,
+                                float by, float c, uint32_t max_count)
+{
+    if (max_count == 0) {
+        return 0;
+    }
+    if (!(c >= 0.0f)) {
+        return max_count; /* NaN or negative clearance: nothing is free */
+    }
+    /* Map-relative metres. */
+    ax -= map->origin_x;
+    bx -= map->origin_x;
+    ay -= map->origin_y;
+    by -= map->origin_y;
+    if (!disc_inside(map, ax, ay, c) || !disc_inside(map, bx, by, c)) {
+        /* The map is convex, so the endpoints decide; the interior cells
+         * are not examined (the segment is rejected anyway). */
+        return 1;
+    }
+    if (c <= AMR_COLLIDE_TOL) {
+        return violations_edge_rule(map, ax, ay, bx, by, c, max_count);
+    }
+    return violations_clearance(map, ax, ay, bx, by, c, max_count);
 }
 
 bool amr_segment_free(const amr_map_t *map, float ax, float ay, float bx, float by, float c)

@@ -4,6 +4,7 @@
 
 #include "amr/collide.h"
 #include "amr/mathf.h"
+#include "amr/objective.h"
 
 /* Per-segment cap on counted violations: enough to grade depth, bounded
  * so that a hopeless segment does not cost a full band walk. */
@@ -67,6 +68,9 @@ float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
     }
     float penalty = (float)bad * (amr_map_width_m(map) + amr_map_height_m(map)) +
                     (float)viol * map->resolution;
+    if (prob->objective != NULL) {
+        return amr_objective_path_cost(prob->objective, prob, wp, k, len) + penalty;
+    }
     return len + penalty;
 }
 

@@ -9,9 +9,9 @@ static bool finitef(float v)
     return v == v && v - v == 0.0f;
 }
 
-amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
-                       float resolution, float origin_x, float origin_y,
-                       uint8_t *buf, size_t buf_bytes)
+static amr_err_t map_setup(amr_map_t *map, uint16_t width, uint16_t height,
+                           float resolution, float origin_x, float origin_y,
+                           const uint8_t *buf, size_t buf_bytes)
 {
     if (map == NULL || buf == NULL || width == 0 || height == 0) {
         return AMR_ERR_ARG;
@@ -35,21 +35,41 @@ amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
     map->origin_x = origin_x;
     map->origin_y = origin_y;
     map->bits = buf;
-    memset(buf, 0, AMR_MAP_BYTES(width, height));
+    map->wbits = NULL;
     return AMR_OK;
+}
+
+amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
+                       float resolution, float origin_x, float origin_y,
+                       uint8_t *buf, size_t buf_bytes)
+{
+    amr_err_t e = map_setup(map, width, height, resolution, origin_x, origin_y, buf, buf_bytes);
+    if (e == AMR_OK) {
+        map->wbits = buf;
+        memset(buf, 0, AMR_MAP_BYTES(width, height));
+    }
+    return e;
+}
+
+amr_err_t amr_map_init_rom(amr_map_t *map, uint16_t width, uint16_t height,
+                           float resolution, float origin_x, float origin_y,
+                           const uint8_t *bits, size_t bytes)
+{
+    return map_setup(map, width, height, resolution, origin_x, origin_y, bits, bytes);
 }
 
 void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
 {
-    if (cx < 0 || cy < 0 || cx >= (int32_t)map->width || cy >= (int32_t)map->height) {
+    if (map->wbits == NULL || cx < 0 || cy < 0 || cx >= (int32_t)map->width ||
+        cy >= (int32_t)map->height) {
         return;
     }
     uint32_t i = (uint32_t)cy * map->width + (uint32_t)cx;
     uint8_t mask = (uint8_t)(1u << (i & 7u));
     if (occupied) {
-        map->bits[i >> 3] |= mask;
+        map->wbits[i >> 3] |= mask;
     } else {
-        map->bits[i >> 3] &= (uint8_t)~mask;
+        map->wbits[i >> 3] &= (uint8_t)~mask;
     }
 }
 

@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "amr/collide.h"
 #include "amr/mathf.h"
 #include "amr_msgs_convergence_t.h"
 #include "amr_msgs_event_t.h"
@@ -39,10 +40,12 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     /* 1 = deadbeat: on the noise-free plant the robot lands on every
      * reference sample, so the driven path is the chord-checked reference
      * (docs/equations.md). Under pose noise a lower gain rejects more of it:
-     * the error after a step is sigma*sqrt(g/(2-g)), 0.58 sigma at g = 0.5;
-     * with one period of command delay the loop e' = e - g e_prev is only
-     * stable for g < 1 (docs/robustness.md runs at 0.5). */
+     * the error after a step is sigma*sqrt(g/(2-g)), 0.58 sigma at g = 0.5
+     * (docs/robustness.md runs at 0.5). An actuation delay is compensated
+     * by prediction (actuation_delay), which keeps gain 1 deadbeat. */
     cfg->tracker_gain = 1.0f;
+    cfg->actuation_delay = 0u;
+    cfg->pose_filter = 1.0f;
     cfg->goal_tolerance = 0.02f;
     cfg->align_tolerance = 0.01f;
     cfg->timeout_s = 30.0f;
@@ -50,6 +53,12 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->replan_drift = 0.08f;
     cfg->max_replans = 10u;
     memcpy(cfg->channel_prefix, "AMR0", 5);
+    cfg->robot_id = 0;
+    cfg->peer_separation = 2.0f * cfg->plan.clearance;
+    /* a peer's pose is one period old and it moves one more period before
+     * our step ends: 2 v_max Ts, plus float slack */
+    cfg->peer_margin = 2.0f * cfg->limits.v_max * cfg->limits.ts + 0.02f;
+    cfg->yield_radius = 1.5f;
 }
 
 /* --- telemetry --- */
@@ -133,6 +142,17 @@ static void publish_plan(amr_mission_t *m, const amr_plan_request_t *req, bool o
     publish(m, "PATH", amr_msgs_path_t_encode(m->msg, 0, (int)sizeof m->msg, &p));
 }
 
+/* amr_traj_sample of the mission's trajectory, remembering the last one. */
+static void sample_ref(amr_mission_t *m, float t, amr_traj_ref_t *ref)
+{
+    if (!m->ref_cached || m->ref_cache_t != t) {
+        amr_traj_sample(&m->traj, t, &m->ref_cache);
+        m->ref_cache_t = t;
+        m->ref_cached = true;
+    }
+    *ref = m->ref_cache;
+}
+
 static void publish_tick(amr_mission_t *m, const hal_pose_t *pose)
 {
     int64_t now = (int64_t)hal_time_us(m->hal);
@@ -140,7 +160,7 @@ static void publish_tick(amr_mission_t *m, const hal_pose_t *pose)
     memset(&ref, 0, sizeof ref);
     bool has_ref = m->state == AMR_MISSION_TRACK || m->state == AMR_MISSION_ARRIVED;
     if (has_ref) {
-        amr_traj_sample(&m->traj, m->t, &ref);
+        sample_ref(m, m->t, &ref);
     }
     amr_msgs_state_t st;
     st.utime = now;
@@ -190,9 +210,17 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->ticks = 0;
     m->replans = 0;
     m->replanning = false;
+    m->peer_holds = 0;
+    m->arrived_short = false;
+    m->blocked_replans = 0;
+    m->ref_cached = false;
     memset(&m->cmd, 0, sizeof m->cmd);
-    return amr_tracker_init(&m->tracker, &cfg->robot, hal_period_s(hal), cfg->wheel_hw_max,
-                            cfg->tracker_gain);
+    amr_err_t err = amr_tracker_init(&m->tracker, &cfg->robot, hal_period_s(hal),
+                                     cfg->wheel_hw_max, cfg->tracker_gain);
+    if (err != AMR_OK) {
+        return err;
+    }
+    return amr_tracker_set_compensation(&m->tracker, cfg->actuation_delay, cfg->pose_filter);
 }
 
 amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y)
@@ -207,6 +235,7 @@ amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y)
     m->goal[1] = y;
     m->replans = 0;
     m->replanning = false;
+    m->arrived_short = false;
     set_state(m, AMR_MISSION_PLAN, "goal set: plan");
     return AMR_OK;
 }
@@ -217,6 +246,7 @@ static void send(amr_mission_t *m, const amr_wheel_cmd_t *c)
     m->cmd = *c;
     if (hal_motors_set(m->hal, &hc) != AMR_OK) {
         hal_motors_stop(m->hal);
+        amr_tracker_reset(&m->tracker); /* nothing in flight any more */
     }
 }
 
@@ -224,6 +254,7 @@ static void stop(amr_mission_t *m)
 {
     memset(&m->cmd, 0, sizeof m->cmd);
     hal_motors_stop(m->hal);
+    amr_tracker_reset(&m->tracker); /* the commands in flight are discarded */
 }
 
 static void fault(amr_mission_t *m, amr_err_t why)
@@ -261,6 +292,7 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
         fault(m, err);
         return;
     }
+    m->ref_cached = false;
     err = amr_traj_build(&m->traj, req.map, req.clearance, m->plan.path, m->plan.n_points,
                          &m->cfg.limits);
     if (err != AMR_OK) {
@@ -270,8 +302,7 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
     m->t = 0.0f;
     m->t_total = 0.0f;
     m->aligned = false;
-    m->tracker.v_prev = 0.0f;
-    m->tracker.w_prev = 0.0f;
+    amr_tracker_reset(&m->tracker);
     set_state(m, AMR_MISSION_TRACK, "planned: track");
 }
 
@@ -296,10 +327,85 @@ static void replan(amr_mission_t *m, int16_t code, const char *why)
     publish_event(m, AMR_MSGS_EVENT_T_REPLAN, code, "replan from here");
 }
 
+/* --- fleet (docs/fleet.md) and map updates --- */
+typedef enum { PEER_GO = 0, PEER_HOLD, PEER_SHORT } peer_rule_t;
+
+static float dist2d(float ax, float ay, float bx, float by)
+{
+    return sqrtf((ax - bx) * (ax - bx) + (ay - by) * (ay - by));
+}
+
+/* What the peers allow for the step from here to next: go, hold (wait
+ * where we are), or stop short of a goal a parked peer occupies. */
+static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr_traj_ref_t *next)
+{
+    const amr_mission_config_t *cfg = &m->cfg;
+    if (!(cfg->peer_separation > 0.0f)) {
+        return PEER_GO;
+    }
+    hal_peer_t peers[HAL_MAX_PEERS];
+    uint32_t n = hal_peers_get(m->hal, peers, HAL_MAX_PEERS);
+    float keep = cfg->peer_separation + cfg->peer_margin;
+    peer_rule_t rule = PEER_GO;
+    for (uint32_t i = 0; i < n; ++i) {
+        const hal_peer_t *p = &peers[i];
+        if (p->id == cfg->robot_id) {
+            continue;
+        }
+        float d_now = dist2d(here->x, here->y, p->x, p->y);
+        float d_next = dist2d(next->x, next->y, p->x, p->y);
+        if (!(d_next < d_now)) {
+            continue; /* not closing in on it */
+        }
+        bool parked = p->mission_state != (int8_t)AMR_MISSION_PLAN &&
+                      p->mission_state != (int8_t)AMR_MISSION_TRACK;
+        if (d_next < keep) {
+            if (parked && dist2d(p->x, p->y, m->goal[0], m->goal[1]) < keep) {
+                return PEER_SHORT;
+            }
+            rule = PEER_HOLD;
+        } else if (!parked && p->id < cfg->robot_id && d_next < cfg->yield_radius) {
+            rule = PEER_HOLD; /* yield to a moving robot of higher priority */
+        }
+    }
+    return rule;
+}
+
+bool amr_mission_path_free(const amr_traj_t *tr, const amr_map_t *map, float c, float x,
+                           float y, float t, float ts)
+{
+    if (!(ts > 0.0f)) {
+        return false;
+    }
+    float px = x, py = y;
+    uint32_t steps = (uint32_t)((tr->duration - t) / ts) + 2u;
+    for (uint32_t k = 0; k <= steps; ++k) {
+        amr_traj_ref_t r;
+        amr_traj_sample(tr, t + (float)k * ts, &r);
+        if (!amr_segment_free(map, px, py, r.x, r.y, c)) {
+            return false;
+        }
+        px = r.x;
+        py = r.y;
+        if (r.done) {
+            break;
+        }
+    }
+    return true;
+}
+
 static void track(amr_mission_t *m, const hal_pose_t *hp)
 {
     const float ts = hal_period_s(m->hal);
-    amr_pose_t pose = {hp->x, hp->y, hp->theta};
+    amr_pose_t meas = {hp->x, hp->y, hp->theta};
+    /* here: the estimate of the present pose (arrival, drift); pose: where
+     * the coming command will start to act (tracking; the measurement
+     * itself without delay compensation and filter) */
+    amr_pose_t here, pose;
+    if (amr_tracker_predict(&m->tracker, &meas, &here, &pose) != AMR_OK) {
+        fault(m, AMR_ERR_ARG);
+        return;
+    }
     amr_traj_ref_t next;
     m->t_total += ts;
     if (!m->aligned) {
@@ -309,18 +415,25 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
             m->aligned = true;
         }
     }
-    /* Arrived when the previous command aimed at the end of the reference
-     * and the robot is within the tolerance of the goal. */
-    float ex = m->goal[0] - pose.x, ey = m->goal[1] - pose.y;
-    amr_traj_ref_t now;
-    amr_traj_sample(&m->traj, m->t, &now);
-    if (m->aligned && now.done && sqrtf(ex * ex + ey * ey) <= m->cfg.goal_tolerance) {
+    /* Arrived when the command that acted last aimed at the end of the
+     * reference (under an actuation delay of d periods, the one sent d
+     * periods ago) and the robot is within the tolerance of the goal. */
+    float ex = m->goal[0] - here.x, ey = m->goal[1] - here.y;
+    amr_traj_ref_t now, acted;
+    sample_ref(m, m->t, &now);
+    if (m->tracker.delay == 0u) {
+        acted = now;
+    } else {
+        amr_traj_sample(&m->traj, m->t - (float)m->tracker.delay * ts, &acted);
+    }
+    if (m->aligned && acted.done && sqrtf(ex * ex + ey * ey) <= m->cfg.goal_tolerance) {
         stop(m);
         set_state(m, AMR_MISSION_ARRIVED, "arrived");
         return;
     }
     if (m->cfg.replan_drift > 0.0f &&
-        amr_traj_distance(&m->traj, pose.x, pose.y) > m->cfg.replan_drift) {
+        amr_traj_distance_near(&m->traj, here.x, here.y, now.s - AMR_MISSION_DRIFT_WINDOW,
+                               now.s + AMR_MISSION_DRIFT_WINDOW) > m->cfg.replan_drift) {
         replan(m, AMR_MISSION_EV_DRIFT, "drifted from the reference");
         return;
     }
@@ -331,10 +444,25 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
     if (m->aligned) {
         /* the reference waits for a robot that lags behind it */
         float lag = sqrtf((now.x - pose.x) * (now.x - pose.x) + (now.y - pose.y) * (now.y - pose.y));
+        float t_before = m->t;
         if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error) || now.done) {
             m->t += ts;
         }
-        amr_traj_sample(&m->traj, m->t, &next);
+        sample_ref(m, m->t, &next);
+        peer_rule_t rule = peer_rule(m, &here, &next);
+        if (rule != PEER_GO) {
+            /* wait where we are (the reference waits too; the time waited
+             * does not count against the timeout) */
+            m->t = t_before;
+            m->t_total -= ts;
+            m->peer_holds++;
+            stop(m);
+            if (rule == PEER_SHORT) {
+                m->arrived_short = true;
+                set_state(m, AMR_MISSION_ARRIVED, "arrived short of a goal a peer occupies");
+            }
+            return;
+        }
     }
     if (!m->aligned) {
         /* turning in place to the start heading: a pure turn (a noisy
@@ -356,6 +484,7 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
 {
     hal_pose_t pose;
     m->ticks++;
+    bool map_changed = hal_map_updated(m->hal); /* consumed in every state */
     if (hal_pose_get(m->hal, &pose) != AMR_OK) {
         fault(m, AMR_ERR_STATE);
         return m->state;
@@ -365,7 +494,13 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
         plan(m, &pose);
         break;
     case AMR_MISSION_TRACK:
-        track(m, &pose);
+        if (map_changed && !amr_mission_path_free(&m->traj, m->cfg.plan.map, m->cfg.plan.clearance,
+                                                  pose.x, pose.y, m->t, hal_period_s(m->hal))) {
+            m->blocked_replans++;
+            replan(m, AMR_MISSION_EV_BLOCKED, "the path ahead is blocked: replan");
+        } else {
+            track(m, &pose);
+        }
         break;
     case AMR_MISSION_IDLE:
     case AMR_MISSION_ARRIVED:

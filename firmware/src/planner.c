@@ -5,6 +5,7 @@
 
 #include "amr/collide.h"
 #include "amr/mathf.h"
+#include "amr/objective.h"
 #include "amr/refine.h"
 
 #define PAPER_WAYPOINTS 6u
@@ -22,7 +23,8 @@ static amr_err_t check_request(const amr_plan_request_t *req)
     }
     if (req->clearance < 0.0f || (unsigned)req->algo >= AMR_ALGO_COUNT ||
         req->particles > AMR_MAX_PARTICLES || req->particles == 1 ||
-        req->iterations > AMR_MAX_ITERATIONS || req->waypoints > AMR_MAX_WAYPOINTS) {
+        req->iterations > AMR_MAX_ITERATIONS || req->waypoints > AMR_MAX_WAYPOINTS ||
+        (req->objective != NULL && amr_objective_check(req->objective) != AMR_OK)) {
         return AMR_ERR_ARG;
     }
     for (unsigned i = 0; i < 2; ++i) {
@@ -137,6 +139,9 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
     prob->goal[0] = req->goal[0];
     prob->goal[1] = req->goal[1];
     prob->clearance = req->clearance;
+    /* cost selection: the length-only objective is the plain Eq. 6 path */
+    prob->objective = req->objective != NULL && !amr_objective_is_length(req->objective)
+                          ? req->objective : NULL;
 
     amr_swarm_params_t par;
     amr_swarm_params_default(&par, req->algo);
@@ -259,8 +264,22 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
      * feasible seed, bounds it). */
     if (amr_polyline_free(prob->map, out->path, out->n_points, prob->clearance)) {
         checks += out->n_points;
+        float before[2 * AMR_MAX_PATH_POINTS];
+        uint32_t n_before = out->n_points;
+        memcpy(before, out->path, sizeof(float) * 2u * n_before);
         out->n_points = amr_path_refine(prob, out->path, out->n_points, lattice * 0.5f, 1e-4f,
                                         200, &checks);
+        if (prob->objective != NULL) {
+            /* refinement shortens: keep it only when it lowers the objective */
+            amr_objective_terms_t ta, tb;
+            amr_objective_terms(prob->objective, prob->map, prob->clearance, before, n_before, &tb);
+            amr_objective_terms(prob->objective, prob->map, prob->clearance, out->path,
+                                out->n_points, &ta);
+            if (amr_objective_value(prob->objective, &tb) < amr_objective_value(prob->objective, &ta)) {
+                memcpy(out->path, before, sizeof(float) * 2u * n_before);
+                out->n_points = n_before;
+            }
+        }
     }
     out->evaluations += checks;
     finish(out, prob);

@@ -11,6 +11,17 @@ static float dist(float ax, float ay, float bx, float by)
     return sqrtf(dx * dx + dy * dy);
 }
 
+/* Candidate node cells of an f x f block: every cell when f <= SUB_MAX,
+ * else the centres of a SUB_MAX x SUB_MAX grid of equal sub-blocks, so that
+ * a node's candidate index fits a byte below 0xFF ("none"). Offset i along
+ * an axis is floor((2i + 1) f / 2g), which is i itself when g = f. */
+#define SUB_MAX 15u
+static uint32_t sub_side(uint32_t f) { return f < SUB_MAX ? f : SUB_MAX; }
+static uint32_t sub_offset(uint32_t f, uint32_t i)
+{
+    return ((2u * i + 1u) * f) / (2u * sub_side(f));
+}
+
 /* Node ids: blocks 0 .. bw*bh-1, then START and GOAL. */
 static uint16_t start_id(const amr_search_t *s) { return (uint16_t)(s->bw * s->bh); }
 static uint16_t goal_id(const amr_search_t *s) { return (uint16_t)(s->bw * s->bh + 1u); }
@@ -30,8 +41,9 @@ static void node_pos(const amr_search_t *s, uint16_t id, float *x, float *y)
     }
     const amr_map_t *m = p->map;
     uint32_t bx = id % s->bw, by = id / s->bw;
-    uint32_t o = s->offset[id];
-    uint32_t cx = bx * s->f + o % s->f - s->shift, cy = by * s->f + o / s->f - s->shift;
+    uint32_t o = s->offset[id], g = sub_side(s->f);
+    uint32_t cx = bx * s->f + sub_offset(s->f, o % g) - s->shift;
+    uint32_t cy = by * s->f + sub_offset(s->f, o / g) - s->shift;
     *x = m->origin_x + ((float)cx + 0.5f) * m->resolution;
     *y = m->origin_y + ((float)cy + 0.5f) * m->resolution;
 }
@@ -68,13 +80,16 @@ static void heap_swap(amr_search_t *s, uint16_t i, uint16_t j)
     s->heap_pos[a] = j;
 }
 
+/* The sifted node's key is computed once per sift (keys do not change
+ * during one), the others' when compared. */
 static void sift_up(amr_search_t *s, uint16_t i)
 {
+    /* i < heap_len <= AMR_SEARCH_MAX_NODES + 2: within the heap array */
+    // cppcheck-suppress arrayIndexOutOfBoundsCond
+    const float ki = key(s, s->heap[i]);
     while (i > 0) {
         uint16_t up = (uint16_t)((i - 1u) / 2u);
-        /* i < heap_len <= AMR_SEARCH_MAX_NODES + 2: within the heap array */
-        // cppcheck-suppress arrayIndexOutOfBoundsCond
-        if (!(key(s, s->heap[i]) < key(s, s->heap[up]))) {
+        if (!(ki < key(s, s->heap[up]))) {
             break;
         }
         heap_swap(s, i, up);
@@ -84,10 +99,18 @@ static void sift_up(amr_search_t *s, uint16_t i)
 
 static void sift_down(amr_search_t *s, uint16_t i)
 {
+    const float ki = key(s, s->heap[i]);
     for (;;) {
         uint32_t l = 2u * i + 1u, r = l + 1u, m = i;
-        if (l < s->heap_len && key(s, s->heap[l]) < key(s, s->heap[m])) m = l;
-        if (r < s->heap_len && key(s, s->heap[r]) < key(s, s->heap[m])) m = r;
+        float km = ki;
+        if (l < s->heap_len) {
+            float kl = key(s, s->heap[l]);
+            if (kl < km) {
+                m = l;
+                km = kl;
+            }
+        }
+        if (r < s->heap_len && key(s, s->heap[r]) < km) m = r;
         if (m == i) {
             break;
         }
@@ -131,8 +154,9 @@ static void choose_nodes(amr_search_t *s)
             uint8_t pick = 0xFFu;
             /* Try the cells in order of distance to the block centre; the
              * first free one wins (ties: scan order). */
-            for (uint32_t k = 0; k < (uint32_t)s->f * s->f; ++k) {
-                uint32_t ox = k % s->f, oy = k / s->f;
+            const uint32_t g = sub_side(s->f);
+            for (uint32_t k = 0; k < g * g; ++k) {
+                uint32_t ox = sub_offset(s->f, k % g), oy = sub_offset(s->f, k / g);
                 uint32_t cx = bx * s->f + ox - s->shift, cy = by * s->f + oy - s->shift;
                 if (bx * s->f + ox < s->shift || by * s->f + oy < s->shift || cx >= m->width ||
                     cy >= m->height) {
@@ -268,9 +292,6 @@ amr_err_t amr_search_plan_shifted(amr_search_t *s, const amr_problem_t *prob, ui
     s->prob = prob;
     s->evaluations = 0;
     uint32_t f = amr_search_block_side(m);
-    if (f > 15) {
-        return AMR_ERR_CAPACITY; /* offsets are 8-bit: at most 15 x 15 cells a block */
-    }
     if (shift >= f) {
         return AMR_ERR_ARG;
     }

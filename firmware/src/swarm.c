@@ -165,19 +165,34 @@ amr_err_t amr_swarm_init(amr_swarm_t *s, const amr_problem_t *prob,
     return AMR_OK;
 }
 
+/* Per-coordinate constants of a step, in locals so that the compiler need
+ * not reload them after every store into the swarm (same values, same
+ * results as computing them in place). */
+typedef struct {
+    float range[AMR_MAX_DIM]; /* hi - lo */
+    float vmax[AMR_MAX_DIM];  /* velocity clamp: vmax_frac * (hi - lo) */
+} step_consts_t;
+
+static void step_consts(const amr_swarm_t *s, step_consts_t *k)
+{
+    for (uint16_t d = 0; d < s->dim; ++d) {
+        k->range[d] = s->hi[d] - s->lo[d];
+        k->vmax[d] = s->par.vmax_frac * k->range[d];
+    }
+}
+
 /* Velocity clamp and absorbing walls: a coordinate that hits a bound
  * stops there and loses its velocity component. */
-static void move(amr_swarm_t *s, uint16_t p, uint16_t d)
+static void move(float *xp, float *vp, float vmax, float lo, float hi)
 {
-    float vmax = s->par.vmax_frac * (s->hi[d] - s->lo[d]);
-    float v = clampf(s->v[p][d], -vmax, vmax);
-    float x = s->x[p][d] + v; /* Eq. 14 */
-    if (x < s->lo[d] || x > s->hi[d]) {
-        x = clampf(x, s->lo[d], s->hi[d]);
+    float v = clampf(*vp, -vmax, vmax);
+    float x = *xp + v; /* Eq. 14 */
+    if (x < lo || x > hi) {
+        x = clampf(x, lo, hi);
         v = 0.0f;
     }
-    s->v[p][d] = v;
-    s->x[p][d] = x;
+    *vp = v;
+    *xp = x;
 }
 
 static float r_coeff(amr_swarm_t *s)
@@ -188,38 +203,50 @@ static float r_coeff(amr_swarm_t *s)
 /* PSO, CPSO, MCPSO: Eq. 13 with the algorithm's W, C1, C2. */
 static void step_pso_family(amr_swarm_t *s, float w, float c1, float c2)
 {
-    for (uint16_t p = 0; p < s->par.particles; ++p) {
-        for (uint16_t d = 0; d < s->dim; ++d) {
+    step_consts_t k;
+    step_consts(s, &k);
+    const uint16_t n = s->par.particles, dim = s->dim;
+    for (uint16_t p = 0; p < n; ++p) {
+        float *x = s->x[p], *v = s->v[p];
+        const float *pb = s->pbest[p];
+        for (uint16_t d = 0; d < dim; ++d) {
             float r1 = r_coeff(s), r2 = r_coeff(s);
-            s->v[p][d] = w * s->v[p][d] + c1 * r1 * (s->pbest[p][d] - s->x[p][d]) +
-                         c2 * r2 * (s->gbest[d] - s->x[p][d]);
-            move(s, p, d);
+            v[d] = w * v[d] + c1 * r1 * (pb[d] - x[d]) + c2 * r2 * (s->gbest[d] - x[d]);
+            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
     }
 }
 
 /* FA: Eqs. 16-18 with the errata: r is the distance between whole solution
  * vectors in coordinates normalised by the map's larger side, and firefly
- * i moves TOWARD each brighter j (Yang's form). */
+ * i moves TOWARD each brighter j (Yang's form). The O(n^2) pass: a pair
+ * costs one distance over the vector, one exponential and, when j is
+ * brighter, one move of i. */
 static void step_fa(amr_swarm_t *s)
 {
+    step_consts_t k;
+    step_consts(s, &k);
     const float inv = 1.0f / s->scale;
-    for (uint16_t i = 0; i < s->par.particles; ++i) {
-        for (uint16_t j = 0; j < s->par.particles; ++j) {
-            if (!(s->cost[j] < s->cost[i])) {
+    const float beta0 = s->par.beta0, gamma = s->par.gamma, alpha = s->alpha;
+    const uint16_t n = s->par.particles, dim = s->dim;
+    for (uint16_t i = 0; i < n; ++i) {
+        float *xi = s->x[i];
+        const float ci = s->cost[i];
+        for (uint16_t j = 0; j < n; ++j) {
+            if (!(s->cost[j] < ci)) {
                 continue; /* only brighter (lower cost) fireflies attract */
             }
+            const float *xj = s->x[j];
             float r2 = 0.0f;
-            for (uint16_t d = 0; d < s->dim; ++d) {
-                float e = (s->x[i][d] - s->x[j][d]) * inv;
+            for (uint16_t d = 0; d < dim; ++d) {
+                float e = (xi[d] - xj[d]) * inv;
                 r2 += e * e; /* Eq. 17 over the whole vector */
             }
-            float beta = s->par.beta0 * amr_expf(-s->par.gamma * r2); /* Eq. 16 */
-            for (uint16_t d = 0; d < s->dim; ++d) {
+            float beta = beta0 * amr_expf(-gamma * r2); /* Eq. 16 */
+            for (uint16_t d = 0; d < dim; ++d) {
                 float eps = amr_rng_uniform(&s->rng) - 0.5f;
-                float x = s->x[i][d] + beta * (s->x[j][d] - s->x[i][d]) +
-                          s->alpha * eps * (s->hi[d] - s->lo[d]); /* Eq. 18 */
-                s->x[i][d] = clampf(x, s->lo[d], s->hi[d]);
+                float x = xi[d] + beta * (xj[d] - xi[d]) + alpha * eps * k.range[d]; /* Eq. 18 */
+                xi[d] = clampf(x, s->lo[d], s->hi[d]);
             }
         }
     }
@@ -231,17 +258,21 @@ static void step_fa(amr_swarm_t *s)
  * the FA random step. */
 static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
 {
-    const float inv = 1.0f / s->scale;
-    for (uint16_t p = 0; p < s->par.particles; ++p) {
-        for (uint16_t d = 0; d < s->dim; ++d) {
-            float dp = (s->pbest[p][d] - s->x[p][d]) * inv; /* Eq. 19 */
-            float dg = (s->gbest[d] - s->x[p][d]) * inv;    /* Eq. 20 */
+    step_consts_t k;
+    step_consts(s, &k);
+    const float inv = 1.0f / s->scale, alpha = s->alpha;
+    const uint16_t n = s->par.particles, dim = s->dim;
+    for (uint16_t p = 0; p < n; ++p) {
+        float *x = s->x[p], *v = s->v[p];
+        const float *pb = s->pbest[p];
+        for (uint16_t d = 0; d < dim; ++d) {
+            float dp = (pb[d] - x[d]) * inv;          /* Eq. 19 */
+            float dg = (s->gbest[d] - x[d]) * inv;    /* Eq. 20 */
             float xi = amr_rng_uniform(&s->rng) - 0.5f;
-            s->v[p][d] = w * s->v[p][d] +
-                         c1 * amr_expf(-dp * dp) * (s->pbest[p][d] - s->x[p][d]) +
-                         c2 * amr_expf(-dg * dg) * (s->gbest[d] - s->x[p][d]) +
-                         s->alpha * xi * (s->hi[d] - s->lo[d]); /* Eq. 21 */
-            move(s, p, d);
+            v[d] = w * v[d] + c1 * amr_expf(-dp * dp) * (pb[d] - x[d]) +
+                   c2 * amr_expf(-dg * dg) * (s->gbest[d] - x[d]) +
+                   alpha * xi * k.range[d]; /* Eq. 21 */
+            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
     }
 }

@@ -17,8 +17,118 @@ amr_err_t amr_tracker_init(amr_tracker_t *tk, const amr_robot_params_t *robot, f
     tk->ts = ts;
     tk->wheel_max = wheel_max;
     tk->gain = gain;
+    tk->delay = 0u;
+    tk->filter = 1.0f;
+    amr_tracker_reset(tk);
+    return AMR_OK;
+}
+
+void amr_tracker_reset(amr_tracker_t *tk)
+{
     tk->v_prev = 0.0f;
     tk->w_prev = 0.0f;
+    tk->est_valid = false;
+    tk->est.x = 0.0f;
+    tk->est.y = 0.0f;
+    tk->est.theta = 0.0f;
+    tk->n_sent = 0u;
+    tk->head = 0u;
+    for (uint32_t i = 0; i < AMR_TRACKER_MAX_DELAY + 1u; ++i) {
+        tk->sent[i].v_r = 0.0f;
+        tk->sent[i].v_l = 0.0f;
+    }
+}
+
+amr_err_t amr_tracker_set_compensation(amr_tracker_t *tk, uint32_t delay, float filter)
+{
+    if (tk == NULL || delay > (uint32_t)AMR_TRACKER_MAX_DELAY || !(filter > 0.0f && filter <= 1.0f)) {
+        return AMR_ERR_ARG;
+    }
+    tk->delay = delay;
+    tk->filter = filter;
+    amr_tracker_reset(tk);
+    return AMR_OK;
+}
+
+amr_err_t amr_tracker_filter_gain(float sigma_meas, float sigma_model, float *gain)
+{
+    if (gain == NULL || !(sigma_meas >= 0.0f) || !amr_isfinitef(sigma_meas) ||
+        !(sigma_model >= 0.0f) || !amr_isfinitef(sigma_model) ||
+        (sigma_meas > 0.0f && !(sigma_model > 0.0f))) {
+        return AMR_ERR_ARG;
+    }
+    if (!(sigma_meas > 0.0f)) {
+        *gain = 1.0f;
+        return AMR_OK;
+    }
+    float r = sigma_model / sigma_meas;
+    float l = r * r;
+    /* 2 / (1 + sqrt(1 + 4 / l)): the same root without the cancellation of
+     * (-l + sqrt(l^2 + 4 l)) / 2 and without overflow for a large l; kept
+     * in [1e-6, 1] (l may overflow to inf or underflow to 0) */
+    float k = l > 0.0f ? 2.0f / (1.0f + sqrtf(1.0f + 4.0f / l)) : 0.0f;
+    *gain = k > 1.0f ? 1.0f : (k < 1e-6f || !amr_isfinitef(k) ? 1e-6f : k);
+    return AMR_OK;
+}
+
+/* The command sent `age` periods ago (1 = the last one); stopped before
+ * the reset. */
+static amr_tracker_sent_t sent_ago(const amr_tracker_t *tk, uint32_t age)
+{
+    amr_tracker_sent_t none = {0.0f, 0.0f};
+    if (age == 0u || age > tk->n_sent) {
+        return none;
+    }
+    const uint32_t n = AMR_TRACKER_MAX_DELAY + 1u;
+    return tk->sent[(tk->head + n - (age - 1u)) % n];
+}
+
+static void record(amr_tracker_t *tk, const amr_wheel_cmd_t *out)
+{
+    const uint32_t n = AMR_TRACKER_MAX_DELAY + 1u;
+    tk->head = (tk->head + 1u) % n;
+    tk->sent[tk->head].v_r = out->v_r;
+    tk->sent[tk->head].v_l = out->v_l;
+    if (tk->n_sent < n) {
+        tk->n_sent++;
+    }
+}
+
+amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured, amr_pose_t *est,
+                              amr_pose_t *pred)
+{
+    if (tk == NULL || measured == NULL || !amr_isfinitef(measured->x) ||
+        !amr_isfinitef(measured->y) || !amr_isfinitef(measured->theta)) {
+        return AMR_ERR_ARG;
+    }
+    const float L = tk->robot.L, ts = tk->ts;
+    if (!tk->est_valid || tk->filter >= 1.0f) {
+        tk->est = *measured;
+        tk->est.theta = amr_wrap_pi(measured->theta);
+        tk->est_valid = true;
+    } else {
+        /* prior: the last period was driven by the command sent d + 1
+         * periods ago */
+        amr_pose_t e = tk->est;
+        amr_tracker_sent_t u = sent_ago(tk, tk->delay + 1u);
+        amr_plant_step(&e, u.v_r, u.v_l, L, ts);
+        const float k = tk->filter;
+        e.x += k * (measured->x - e.x);
+        e.y += k * (measured->y - e.y);
+        e.theta = amr_wrap_pi(e.theta + k * amr_wrap_pi(measured->theta - e.theta));
+        tk->est = e;
+    }
+    if (est != NULL) {
+        *est = tk->est;
+    }
+    if (pred != NULL) {
+        amr_pose_t p = tk->est;
+        for (uint32_t age = tk->delay; age >= 1u; --age) {
+            amr_tracker_sent_t u = sent_ago(tk, age);
+            amr_plant_step(&p, u.v_r, u.v_l, L, ts);
+        }
+        *pred = p;
+    }
     return AMR_OK;
 }
 
@@ -66,6 +176,7 @@ amr_err_t amr_tracker_step(amr_tracker_t *tk, const amr_pose_t *pose,
     }
     tk->v_prev = vs;
     tk->w_prev = wsat;
+    record(tk, out);
     return AMR_OK;
 }
 
@@ -122,5 +233,6 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     }
     tk->v_prev = vs;
     tk->w_prev = wsat;
+    record(tk, out);
     return AMR_OK;
 }

@@ -306,6 +306,8 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
     return err;
 }
 
+static uint32_t piece_at(const amr_traj_t *tr, float s);
+
 void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *heading,
                     float *curvature)
 {
@@ -316,11 +318,9 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
         *curvature = 0.0f;
         return;
     }
-    uint32_t i = 0;
-    while (i + 1 < tr->n_pieces && s >= tr->piece[i + 1].s0) {
-        ++i;
-    }
-    const amr_piece_t *p = &tr->piece[i];
+    /* the last piece with s0 <= s (piece 0 before the start): s0 never
+     * decreases, so a binary search finds what a scan from 0 would */
+    const amr_piece_t *p = &tr->piece[piece_at(tr, s)];
     float u = s - p->s0;
     if (u < 0.0f) u = 0.0f;
     if (u > p->length) u = p->length;
@@ -419,41 +419,79 @@ void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref)
     }
 }
 
-float amr_traj_distance(const amr_traj_t *tr, float x, float y)
+/* Index of the last piece with s0 <= s, or 0. */
+static uint32_t piece_at(const amr_traj_t *tr, float s)
+{
+    uint32_t i = 0, hi = tr->n_pieces;
+    while (hi - i > 1u) {
+        uint32_t mid = (i + hi) / 2u;
+        if (s >= tr->piece[mid].s0) {
+            i = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return i;
+}
+
+static float piece_distance(const amr_traj_t *tr, const amr_piece_t *p, float x, float y)
+{
+    if (p->kind == AMR_PIECE_LINE) {
+        float ux = amr_cosf(p->heading0), uy = amr_sinf(p->heading0);
+        float t = (x - p->x0) * ux + (y - p->y0) * uy;
+        t = t < 0.0f ? 0.0f : (t > p->length ? p->length : t);
+        return hyp(x - (p->x0 + t * ux), y - (p->y0 + t * uy));
+    }
+    float r = 1.0f / p->curvature;
+    float cx = p->x0 - r * amr_sinf(p->heading0), cy = p->y0 + r * amr_cosf(p->heading0);
+    /* angle of the point around the centre, relative to the start */
+    float a_start = amr_atan2f(p->y0 - cy, p->x0 - cx);
+    float a = amr_wrap_pi(amr_atan2f(y - cy, x - cx) - a_start);
+    float sweep = p->length * p->curvature; /* signed */
+    bool inside = sweep > 0.0f ? (a >= 0.0f && a <= sweep) : (a <= 0.0f && a >= sweep);
+    if (inside) {
+        return fabsf(hyp(x - cx, y - cy) - fabsf(r));
+    }
+    float ex, ey, h, k;
+    amr_traj_point(tr, p->s0 + p->length, &ex, &ey, &h, &k);
+    float d = hyp(x - p->x0, y - p->y0);
+    float d2 = hyp(x - ex, y - ey);
+    return d2 < d ? d2 : d;
+}
+
+static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t first, uint32_t last)
 {
     if (tr->n_pieces == 0) {
         return hyp(x - tr->piece[0].x0, y - tr->piece[0].y0);
     }
     float best = 1e30f;
-    for (uint32_t i = 0; i < tr->n_pieces; ++i) {
+    for (uint32_t i = first; i <= last; ++i) {
         const amr_piece_t *p = &tr->piece[i];
-        float d;
-        if (p->kind == AMR_PIECE_LINE) {
-            float ux = amr_cosf(p->heading0), uy = amr_sinf(p->heading0);
-            float t = (x - p->x0) * ux + (y - p->y0) * uy;
-            t = t < 0.0f ? 0.0f : (t > p->length ? p->length : t);
-            d = hyp(x - (p->x0 + t * ux), y - (p->y0 + t * uy));
-        } else {
-            float r = 1.0f / p->curvature;
-            float cx = p->x0 - r * amr_sinf(p->heading0), cy = p->y0 + r * amr_cosf(p->heading0);
-            /* angle of the point around the centre, relative to the start */
-            float a_start = amr_atan2f(p->y0 - cy, p->x0 - cx);
-            float a = amr_wrap_pi(amr_atan2f(y - cy, x - cx) - a_start);
-            float sweep = p->length * p->curvature; /* signed */
-            bool inside = sweep > 0.0f ? (a >= 0.0f && a <= sweep) : (a <= 0.0f && a >= sweep);
-            if (inside) {
-                d = fabsf(hyp(x - cx, y - cy) - fabsf(r));
-            } else {
-                float ex, ey, h, k;
-                amr_traj_point(tr, p->s0 + p->length, &ex, &ey, &h, &k);
-                d = hyp(x - p->x0, y - p->y0);
-                float d2 = hyp(x - ex, y - ey);
-                d = d2 < d ? d2 : d;
-            }
+        /* every point of the piece is within its length of its start (a
+         * chord is no longer than its arc): a piece that cannot come closer
+         * than the best so far is skipped, with a margin far above float
+         * rounding so that the minimum is the one the full scan finds */
+        float lower = hyp(x - p->x0, y - p->y0) - p->length;
+        if (lower > best + 1e-3f) {
+            continue;
         }
+        float d = piece_distance(tr, p, x, y);
         if (d < best) {
             best = d;
         }
     }
     return best;
+}
+
+float amr_traj_distance(const amr_traj_t *tr, float x, float y)
+{
+    return distance_over(tr, x, y, 0u, tr->n_pieces > 0u ? tr->n_pieces - 1u : 0u);
+}
+
+float amr_traj_distance_near(const amr_traj_t *tr, float x, float y, float s_lo, float s_hi)
+{
+    if (tr->n_pieces == 0u) {
+        return distance_over(tr, x, y, 0u, 0u);
+    }
+    return distance_over(tr, x, y, piece_at(tr, s_lo), piece_at(tr, s_hi));
 }

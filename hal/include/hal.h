@@ -56,4 +56,29 @@ amr_err_t hal_pose_get(hal_ctx_t *ctx, hal_pose_t *pose);
 amr_err_t hal_telemetry_send(hal_ctx_t *ctx, const char *channel, const uint8_t *data,
                              uint32_t len);
 
+/* Other robots of a fleet as this robot last heard of them: each peer's
+ * own STATE telemetry (DESIGN.md 4), received by the port (on the host: the
+ * other missions' AMR<id>/STATE, in one process or over LCM). The
+ * firmware keeps its distance from them (docs/fleet.md). */
+#ifndef HAL_MAX_PEERS
+#define HAL_MAX_PEERS 7
+#endif
+
+typedef struct {
+    int32_t id;            /* the peer's robot id (its channel AMR<id>/) */
+    float x, y, theta;     /* m, m, rad (map frame) */
+    float v;               /* m/s */
+    int8_t mission_state;  /* amr_mission_state_t of the peer */
+    uint64_t utime;        /* the peer's timestamp of the pose, us */
+} hal_peer_t;
+
+/* Copies up to max peers into peers; returns how many (0 for a robot
+ * alone; a port without a fleet link returns 0). */
+uint32_t hal_peers_get(hal_ctx_t *ctx, hal_peer_t *peers, uint32_t max);
+
+/* True once after the port changed the map the firmware plans on (an
+ * obstacle appeared or vanished; the cells are updated in place in the
+ * caller-owned map buffer before this returns true); false otherwise. */
+bool hal_map_updated(hal_ctx_t *ctx);
+
 #endif

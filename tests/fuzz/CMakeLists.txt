@@ -19,15 +19,17 @@ add_library(amr_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/sim_host/host_text.c
   ${PROJECT_SOURCE_DIR}/sim_host/yaml_ev.c
   ${PROJECT_SOURCE_DIR}/firmware/src/map.c
-  ${PROJECT_SOURCE_DIR}/firmware/src/err.c)
+  ${PROJECT_SOURCE_DIR}/firmware/src/err.c
+  ${PROJECT_SOURCE_DIR}/firmware/src/frame.c)
 target_include_directories(amr_fuzz_loaders PUBLIC
-  ${PROJECT_SOURCE_DIR}/sim_host ${PROJECT_SOURCE_DIR}/firmware/include)
+  ${PROJECT_SOURCE_DIR}/sim_host ${PROJECT_SOURCE_DIR}/firmware/include
+  ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(amr_fuzz_loaders PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(amr_fuzz_loaders PRIVATE -fsanitize=fuzzer-no-link ${AMR_FUZZ_SANITIZE})
 target_link_libraries(amr_fuzz_loaders PUBLIC PkgConfig::YAML m)
 amr_strict(amr_fuzz_loaders)
 
-set(AMR_FUZZ_TARGETS map_yaml movingai_map movingai_scen scenario)
+set(AMR_FUZZ_TARGETS map_yaml movingai_map movingai_scen scenario uart_frame)
 set(AMR_FUZZ_SECONDS 8 CACHE STRING "Seconds each ctest fuzz_<target> run fuzzes for")
 # All harnesses (the "fuzz" build preset builds this target only).
 add_custom_target(amr_fuzz)

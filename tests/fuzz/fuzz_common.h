@@ -69,9 +69,13 @@ static void fuzz_cleanup(void)
 static const char *fuzz_tmpdir(void)
 {
     if (fuzz_dir[0] == '\0') {
+        /* $TMPDIR, else /dev/shm when there is one: every input is written
+         * to a file and read back, and on a disk-backed /tmp the page-cache
+         * writeback costs more than the loader itself (a third of all
+         * samples in perf) */
         const char *base = getenv("TMPDIR");
         if (base == NULL || base[0] == '\0') {
-            base = "/tmp";
+            base = access("/dev/shm", W_OK | X_OK) == 0 ? "/dev/shm" : "/tmp";
         }
         int n = snprintf(fuzz_dir, sizeof fuzz_dir, "%s/amr_fuzz.XXXXXX", base);
         if (n < 0 || (size_t)n >= sizeof fuzz_dir || mkdtemp(fuzz_dir) == NULL) {
@@ -199,11 +203,22 @@ static FUZZ_UNUSED void fuzz_report(const char *who, amr_err_t rc, const char *m
     }
 }
 
-/* The struct a failed load must leave zeroed. */
+/* The struct a failed load must leave zeroed. The fast test is libc's
+ * memcmp against zeros (not instrumented for coverage); the byte loop runs
+ * only to name the first bad byte. */
 static FUZZ_UNUSED void fuzz_check_zero(const char *who, const void *p, size_t n)
 {
+    static const unsigned char zeros[8192];
     const unsigned char *b = p;
-    for (size_t i = 0; i < n; ++i) {
+    size_t done = 0;
+    while (done < n) {
+        size_t k = n - done < sizeof zeros ? n - done : sizeof zeros;
+        if (memcmp(b + done, zeros, k) != 0) {
+            break;
+        }
+        done += k;
+    }
+    for (size_t i = done; i < n; ++i) {
         if (b[i] != 0) {
             fuzz_die("%s failed but left byte %zu of its output non-zero (0x%02x)", who, i,
                      (unsigned)b[i]);

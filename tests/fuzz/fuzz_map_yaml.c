@@ -45,8 +45,11 @@ static void scalars_free(scalars_t *s)
     memset(s, 0, sizeof *s);
 }
 
-/* Every scalar libyaml reads from text[0..len) before its first error. */
-static void scan_scalars(const unsigned char *text, size_t len, scalars_t *s)
+/* Every scalar libyaml reads from text[0..len) before its first error:
+ * has_slash always, the copies only when `keep` (the sandbox test runs on
+ * every input; the copies are needed only to check a failure message that
+ * does not name the YAML itself). */
+static void scan_scalars(const unsigned char *text, size_t len, scalars_t *s, bool keep)
 {
     yaml_parser_t p;
     if (!yaml_parser_initialize(&p)) {
@@ -64,6 +67,10 @@ static void scan_scalars(const unsigned char *text, size_t len, scalars_t *s)
             size_t vlen = ev.data.scalar.length;
             if (memchr(v, '/', vlen) != NULL) {
                 s->has_slash = true;
+            }
+            if (!keep) {
+                yaml_event_delete(&ev);
+                continue;
             }
             if (s->n == s->cap) {
                 s->cap = s->cap ? s->cap * 2 : 16;
@@ -88,18 +95,29 @@ static void scan_scalars(const unsigned char *text, size_t len, scalars_t *s)
     yaml_parser_delete(&p);
 }
 
+/* The first occurrence of needle[0..n) in hay[0..len), with libc's memchr
+ * and memcmp (the harness's own byte loops would be coverage-instrumented
+ * and cost more than the loader on large inputs). */
+static const uint8_t *find(const uint8_t *hay, size_t len, const char *needle, size_t n)
+{
+    const uint8_t *p = hay, *end = hay + len;
+    while (n > 0 && (size_t)(end - p) >= n) {
+        p = memchr(p, (unsigned char)needle[0], (size_t)(end - p) - n + 1u);
+        if (p == NULL) {
+            return NULL;
+        }
+        if (memcmp(p, needle, n) == 0) {
+            return p;
+        }
+        ++p;
+    }
+    return NULL;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    const uint8_t *sep = NULL;
     size_t sep_len = sizeof FUZZ_SEP - 1;
-    if (size >= sep_len) {
-        for (size_t i = 0; i + sep_len <= size; ++i) {
-            if (data[i] == '\n' && memcmp(data + i, FUZZ_SEP, sep_len) == 0) {
-                sep = data + i;
-                break;
-            }
-        }
-    }
+    const uint8_t *sep = find(data, size, FUZZ_SEP, sep_len);
     size_t yaml_len = sep != NULL ? (size_t)(sep - data) : size;
     const uint8_t *pgm = sep != NULL ? sep + sep_len : data + size;
     size_t pgm_len = (size_t)(data + size - pgm);
@@ -107,13 +125,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return -1;
     }
 
-    bool named = false;
-    for (size_t i = 0; i + 5 <= yaml_len; ++i) {
-        if (memcmp(data + i, "image", 5) == 0) {
-            named = true;
-            break;
-        }
-    }
+    bool named = find(data, yaml_len, "image", 5) != NULL;
     size_t extra = named ? 0 : sizeof FUZZ_DEFAULT_IMAGE - 1;
     unsigned char *yaml = malloc(yaml_len + extra + 1);
     if (yaml == NULL) {
@@ -125,9 +137,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     yaml[yaml_len] = '\0';
 
     scalars_t scalars = {NULL, 0, 0, false};
-    scan_scalars(yaml, yaml_len, &scalars);
+    scan_scalars(yaml, yaml_len, &scalars, false);
     if (scalars.has_slash) { /* could name a file outside the directory */
-        scalars_free(&scalars);
         free(yaml);
         return -1;
     }
@@ -136,7 +147,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const char *pgm_path = fuzz_path("map.pgm");
     fuzz_write(yaml_path, yaml, yaml_len);
     fuzz_write(pgm_path, pgm, pgm_len);
-    free(yaml);
 
     static amr_host_map_t m; /* 4 KiB path inside: keep it off the stack */
     static char msg[FUZZ_MSG_LEN];
@@ -161,6 +171,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         bool ok = fuzz_msg_names(msg, yaml_path, strlen(yaml_path));
         /* Or the resolved image path: <dir>/<some scalar of the YAML>. */
         static char image[2 * 4096 + 2];
+        if (!ok) {
+            scan_scalars(yaml, yaml_len, &scalars, true);
+        }
         for (size_t i = 0; !ok && i < scalars.n; ++i) {
             int n = snprintf(image, sizeof image, "%s/%s", fuzz_tmpdir(), scalars.v[i]);
             if (n > 0 && (size_t)n < sizeof image) {
@@ -176,5 +189,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_check_zero("amr_host_map_load", &m, sizeof m);
     }
     scalars_free(&scalars);
+    free(yaml);
     return 0;
 }

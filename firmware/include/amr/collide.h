@@ -6,10 +6,15 @@
  * corners but not cross an occupied cell's interior.
  *
  * The check is exact up to float rounding: it enumerates every cell whose
- * square can come within c of the segment (a superset: the capsule's band),
- * and for each occupied one computes the exact segment-to-square distance.
- * Nothing is sampled along the segment. Penetrations up to AMR_COLLIDE_TOL
- * are accepted (float32 rounding; DESIGN.md allows 1e-5 m). */
+ * square can come within c of the segment (a superset: the capsule's band,
+ * a row at a time, occupied cells picked out of 64-bit words of the map),
+ * and decides each occupied one by the exact segment-to-square distance:
+ * from closed forms (distance to the line, or to an endpoint, when the
+ * whole square projects onto the segment's inside or beyond an end) when
+ * they clear the threshold by a margin far above their rounding, else by
+ * the reference test. Nothing is sampled along the segment. Penetrations up
+ * to AMR_COLLIDE_TOL are accepted (float32 rounding; DESIGN.md allows
+ * 1e-5 m). */
 #ifndef AMR_COLLIDE_H
 #define AMR_COLLIDE_H
 

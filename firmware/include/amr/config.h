@@ -33,9 +33,13 @@
 #endif
 
 /* Node capacity of the coarse any-angle search that seeds the default
- * planner. The search lattice is coarsened until it fits. */
+ * planner. The search lattice is coarsened until it fits. 3200 nodes
+ * (12 B each) keep the search workspace no larger than the swarm's, with
+ * which it shares a union in amr_planner_t: the whole mission then fits in
+ * 64 KiB of RAM on the target (docs/target_budget.md). Case A (120 x 160
+ * cells) gets 3-cell blocks, a 256 x 256 map 5-cell blocks. */
 #ifndef AMR_SEARCH_MAX_NODES
-#define AMR_SEARCH_MAX_NODES 4096
+#define AMR_SEARCH_MAX_NODES 3200
 #endif
 
 /* Largest map side in cells accepted by amr_map_init (cell indices are
@@ -51,6 +55,13 @@
 #define AMR_COLLIDE_TOL 2e-6f
 #endif
 
+/* Largest actuation delay (control periods between a wheel command and
+ * the motors acting on it) the tracker's predictor compensates; it keeps
+ * AMR_TRACKER_MAX_DELAY + 1 commands (8 B each). */
+#ifndef AMR_TRACKER_MAX_DELAY
+#define AMR_TRACKER_MAX_DELAY 5
+#endif
+
 #if AMR_MAX_PARTICLES < 2 || AMR_MAX_PARTICLES > 1024
 #error "AMR_MAX_PARTICLES must be in [2, 1024]"
 #endif
@@ -59,6 +70,9 @@
 #endif
 #if AMR_SEARCH_MAX_NODES < 16 || AMR_SEARCH_MAX_NODES > 65535
 #error "AMR_SEARCH_MAX_NODES must be in [16, 65535] (16-bit node ids)"
+#endif
+#if AMR_TRACKER_MAX_DELAY < 0 || AMR_TRACKER_MAX_DELAY > 64
+#error "AMR_TRACKER_MAX_DELAY must be in [0, 64]"
 #endif
 #if AMR_MAP_MAX_SIDE < 1 || AMR_MAP_MAX_SIDE > 65535
 #error "AMR_MAP_MAX_SIDE must be in [1, 65535]"

@@ -8,12 +8,15 @@
 #include "amr/err.h"
 #include "amr/map.h"
 
+struct amr_objective; /* amr/objective.h */
+
 typedef struct {
     const amr_map_t *map;
     float start[2];
     float goal[2];
     float clearance;      /* metres, >= 0 */
     uint16_t waypoints;   /* K intermediate waypoints, 1 .. AMR_MAX_WAYPOINTS */
+    const struct amr_objective *objective; /* NULL: Eq. 6 length (the default) */
 } amr_problem_t;
 
 typedef struct {
@@ -22,7 +25,8 @@ typedef struct {
     uint32_t violations;     /* occupied cells within the clearance (capped per segment) */
 } amr_cost_terms_t;
 
-/* Cost of the path start -> wp[0..k) -> goal: length + penalty, where the
+/* Cost of the path start -> wp[0..k) -> goal: length (or, with an
+ * objective, amr_objective_path_cost) + penalty, where the
  * penalty is bad_segments * (map width + height) + violations * resolution.
  * terms may be NULL. A path is feasible exactly when the penalty is 0. */
 float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,

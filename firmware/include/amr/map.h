@@ -24,7 +24,8 @@ typedef struct {
     float resolution;    /* metres per cell, > 0 */
     float origin_x;      /* metres: lower-left corner of cell (0, 0) */
     float origin_y;
-    uint8_t *bits;       /* caller-owned, AMR_MAP_BYTES(width, height) bytes */
+    const uint8_t *bits; /* caller-owned, AMR_MAP_BYTES(width, height) bytes */
+    uint8_t *wbits;      /* the same bytes, writable; NULL for a map in flash */
 } amr_map_t;
 
 /* Sets up a map of free cells over buf. AMR_ERR_ARG for a zero size, a
@@ -35,7 +36,14 @@ amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
                        float resolution, float origin_x, float origin_y,
                        uint8_t *buf, size_t buf_bytes);
 
-/* Marks one cell. Out-of-range indices are ignored. */
+/* A read-only map over bits the caller keeps, e.g. a const array in flash
+ * made by tools/map2c.py (same layout as amr_map_init's buffer). Same
+ * checks as amr_map_init; the bits are not cleared. */
+amr_err_t amr_map_init_rom(amr_map_t *map, uint16_t width, uint16_t height,
+                           float resolution, float origin_x, float origin_y,
+                           const uint8_t *bits, size_t bytes);
+
+/* Marks one cell. Out-of-range indices, and read-only maps, are ignored. */
 void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied);
 
 /* True when cell (cx, cy) is occupied; cells outside the map count as

@@ -16,6 +16,12 @@
 #ifndef AMR_MISSION_HISTORY
 #define AMR_MISSION_HISTORY 256
 #endif
+/* Drift (replan_drift) is the cross-track distance to the reference's
+ * curve within this arc length (m) of where the reference is: the part the
+ * robot should be on, a few pieces instead of all (docs/equations.md). */
+#ifndef AMR_MISSION_DRIFT_WINDOW
+#define AMR_MISSION_DRIFT_WINDOW 1.0f
+#endif
 /* Bytes of the telemetry encoding buffer (the largest message, PATH, needs
  * about 330). */
 #ifndef AMR_MISSION_MSG_BYTES
@@ -47,6 +53,13 @@ typedef struct {
     float tracking_margin;     /* m added to the clearance when planning and smoothing */
     float wheel_hw_max;        /* m/s: motor limit for the tracker */
     float tracker_gain;        /* (0, 1] */
+    /* Delay compensation (amr_tracker_predict, docs/robustness.md): the
+     * periods between sending a wheel command and the motors acting on it
+     * (a property of the drive chain, 0 .. AMR_TRACKER_MAX_DELAY), and the
+     * weight (0, 1] of a pose measurement against the prediction from the
+     * commands sent (1: the measurement as it is). */
+    uint32_t actuation_delay;
+    float pose_filter;
     float goal_tolerance;      /* m */
     float align_tolerance;     /* rad: heading error accepted before driving off */
     float timeout_s;           /* beyond the trajectory's duration: then replan */
@@ -62,11 +75,26 @@ typedef struct {
     float replan_drift;        /* m */
     uint32_t max_replans;
     char channel_prefix[12];   /* telemetry channels "<prefix>/PATH", ... ("AMR0") */
+    /* Fleet (docs/fleet.md): the other robots come from hal_peers_get.
+     * A robot never takes a step that brings it closer to a peer than
+     * peer_separation + peer_margin (the margin covers one period of
+     * telemetry latency for both robots); it yields (waits) to a moving
+     * peer of higher priority (lower id) within yield_radius when its step
+     * would close in on it; held by a parked peer that sits on its goal, it
+     * stops there and arrives short of the goal. peer_separation 0 switches
+     * the fleet rules off. */
+    int32_t robot_id;          /* priority: lower ids go first */
+    float peer_separation;     /* m: 2 x clearance by default */
+    float peer_margin;         /* m */
+    float yield_radius;        /* m */
 } amr_mission_config_t;
 
-/* tracking margin 0.03 m, motors 1.0 m/s, gain 0.5, goal 0.02 m, align
+/* tracking margin 0.03 m, motors 1.0 m/s, gain 1, no actuation delay,
+ * pose filter 1 (off), goal 0.02 m, align
  * 0.01 rad, timeout 30 s, hold 0.04 m, replan at 0.08 m, 10 replans; the
- * paper's robot; default limits. */
+ * paper's robot; default limits; robot 0, peers kept 2 x 0.15 m apart
+
+ * with a margin of 2 v_max Ts + 0.02 m, yield within 1.5 m. */
 void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map);
 
 typedef struct {
@@ -83,6 +111,11 @@ typedef struct {
     float t;                     /* trajectory time, s */
     float t_total;               /* time since tracking began, s */
     bool aligned;
+    /* the last reference sampled (amr_traj_sample is a pure function of
+     * the trajectory and t: the control step and its telemetry reuse it) */
+    bool ref_cached;
+    float ref_cache_t;
+    amr_traj_ref_t ref_cache;
     uint32_t ticks;
     uint32_t replans;            /* plans after the first one */
     bool replanning;             /* the coming plan is a replan */
@@ -90,6 +123,10 @@ typedef struct {
     uint8_t msg[AMR_MISSION_MSG_BYTES]; /* encoding buffer for telemetry */
     char channel[32];
     uint32_t telemetry_errors;          /* messages that did not fit or were refused */
+    /* fleet and map updates */
+    uint32_t peer_holds;         /* periods spent waiting for a peer */
+    bool arrived_short;          /* ARRIVED short of a goal a peer occupies */
+    uint32_t blocked_replans;    /* replans because a map update blocked the path */
 } amr_mission_t;
 
 amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_config_t *cfg);
@@ -105,6 +142,14 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m);
  * fatal faults carry an amr_err_t, which is negative). */
 #define AMR_MISSION_EV_DRIFT 1   /* cross-track drift beyond replan_drift */
 #define AMR_MISSION_EV_TIMEOUT 2 /* the goal was not reached in time */
+#define AMR_MISSION_EV_BLOCKED 3 /* a map update blocked the path ahead */
+
+/* True when the chords the robot will drive from (x, y) along the
+ * reference from time t to its end (samples every ts, as the tracker
+ * drives them) are free at clearance c on map: the replan decision after
+ * a map update. */
+bool amr_mission_path_free(const amr_traj_t *tr, const amr_map_t *map, float c, float x,
+                           float y, float t, float ts);
 
 /* The reference at the mission's present time (for telemetry and tests). */
 void amr_mission_reference(const amr_mission_t *m, amr_traj_ref_t *ref);

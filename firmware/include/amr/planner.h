@@ -43,6 +43,10 @@ typedef struct {
     uint16_t iterations; /* 0: default (100) */
     uint16_t waypoints;  /* 0: default (paper: 6; default mode: adaptive) */
     bool paper;
+    /* NULL or length-only: Eq. 6 (the default). Otherwise the optimizer
+     * minimises this objective (amr/objective.h) and the final refinement,
+     * which shortens, is kept only when it lowers the objective. */
+    const struct amr_objective *objective;
 } amr_plan_request_t;
 
 typedef struct {

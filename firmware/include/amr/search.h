@@ -4,7 +4,9 @@
  *
  * The lattice: the map is split into f x f-cell blocks, f the smallest
  * integer for which the blocks fit AMR_SEARCH_MAX_NODES; each block's node
- * is the free cell centre (at clearance c) closest to the block centre.
+ * is the free cell centre (at clearance c) closest to the block centre
+ * (blocks wider than 15 cells: among the centres of 15 x 15 equal
+ * sub-blocks, so that a node's cell fits a byte).
  * Neighbouring nodes (8-connected) are joined when the segment between them
  * is free by the exact check; line of sight is the exact segment check too. */
 #ifndef AMR_SEARCH_H

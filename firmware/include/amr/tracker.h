@@ -12,9 +12,18 @@
 #ifndef AMR_TRACKER_H
 #define AMR_TRACKER_H
 
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "amr/config.h"
 #include "amr/err.h"
 #include "amr/kinematics.h"
 #include "amr/trajectory.h"
+
+/* A wheel command as the tracker sent it (m/s), for the predictor. */
+typedef struct {
+    float v_r, v_l;
+} amr_tracker_sent_t;
 
 typedef struct {
     amr_robot_params_t robot;
@@ -22,18 +31,64 @@ typedef struct {
     float wheel_max;   /* m/s: the motors' limit (>= the trajectory's) */
     float gain;        /* (0, 1]: fraction of the pose error removed per step */
     float v_prev, w_prev;
+    /* Delay compensation and pose filter (amr_tracker_predict). */
+    uint32_t delay;    /* actuation delay, periods, 0 .. AMR_TRACKER_MAX_DELAY */
+    float filter;      /* (0, 1]: weight of the measurement in the estimate */
+    amr_pose_t est;    /* the filtered estimate of the present pose */
+    bool est_valid;    /* false: the next measurement is taken as it is */
+    uint32_t n_sent;   /* commands recorded since the reset (saturates) */
+    uint32_t head;     /* ring index of the newest command */
+    amr_tracker_sent_t sent[AMR_TRACKER_MAX_DELAY + 1]; /* newest at head */
 } amr_tracker_t;
 
+/* No delay compensation, no filter (delay 0, filter 1). */
 amr_err_t amr_tracker_init(amr_tracker_t *tk, const amr_robot_params_t *robot, float ts,
                            float wheel_max, float gain);
 
-/* The wheel command for the coming period, from the measured pose and the
- * reference at the END of the period. The gain scales the whole motion
+/* Sets the actuation delay (periods between sending a command and the
+ * motors acting on it, 0 .. AMR_TRACKER_MAX_DELAY) and the filter weight
+ * (0, 1]; AMR_ERR_ARG otherwise. Resets the predictor. */
+amr_err_t amr_tracker_set_compensation(amr_tracker_t *tk, uint32_t delay, float filter);
+
+/* The steady-state Kalman weight of a pose measurement of noise std
+ * sigma_meas against a prediction whose error grows by std sigma_model per
+ * period (a random walk): with l = (sigma_model / sigma_meas)^2,
+ * K = (-l + sqrt(l^2 + 4 l)) / 2, the root of K^2 + l K - l = 0 in (0, 1].
+ * kept in [1e-6, 1]; 1 when sigma_meas is 0 (trust the measurement);
+ * AMR_ERR_ARG for negative
+ * or non-finite values, or sigma_model 0 with sigma_meas > 0. */
+amr_err_t amr_tracker_filter_gain(float sigma_meas, float sigma_model, float *gain);
+
+/* Forgets the commands sent and the estimate: call it whenever the motors
+ * were stopped and the commands in flight discarded (hal_motors_stop). */
+void amr_tracker_reset(amr_tracker_t *tk);
+
+/* Once per period, before the command of the period is computed: the
+ * estimate of the present pose and the prediction of the pose at which the
+ * coming command will start to act (docs/equations.md, "Delay
+ * compensation"):
+ *   prior    e- = plant(e(k-1), u(k-1-d))  the command that drove the last period
+ *   estimate e  = e- + filter (z - e-)     (heading difference wrapped)
+ *   predict  p  = plant(... plant(e, u(k-d)) ..., u(k-1))  the d commands in flight
+ * with plant = amr_plant_step (Eqs. 3-5) and u the commands this tracker
+ * recorded (stopped before the reset). The first measurement after a reset
+ * is taken as it is. With delay 0 and filter 1, est = pred = z. On an exact
+ * plant without noise, pred is the true pose d periods ahead, so the
+ * deadbeat tracker stays deadbeat under the delay. Either output may be
+ * NULL. */
+amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured, amr_pose_t *est,
+                              amr_pose_t *pred);
+
+/* The wheel command for the coming period, from the pose at which it will
+ * act (the measured pose, or amr_tracker_predict's prediction under an
+ * actuation delay) and the reference at the END of the period; the
+ * command is recorded for the predictor. The gain scales the whole motion
  * (feed-forward included): use it with gain 1, or use amr_tracker_track. */
 amr_err_t amr_tracker_step(amr_tracker_t *tk, const amr_pose_t *pose,
                            const amr_traj_ref_t *next, amr_wheel_cmd_t *out);
 
-/* Feed-forward plus partial feedback. Feed-forward: the reference's own
+/* Feed-forward plus partial feedback (the command is recorded for the
+ * predictor, as by amr_tracker_step). Feed-forward: the reference's own
  * motion from `now` (the reference the previous command aimed at) to
  * `next`: its heading change and chord length, which is what a robot on the
  * deadbeat path turns and drives; feedback: `gain` of the difference between
@@ -42,9 +97,10 @@ amr_err_t amr_tracker_step(amr_tracker_t *tk, const amr_pose_t *pose,
  * On the reference it is the deadbeat command (zero tracking error);
  * otherwise the turn and the distance errors shrink by (1 - gain) per
  * period. Under pose noise of std sigma the error settles near
- * sigma sqrt(g / (2 - g)); with one period of command delay the error loop
- * e' = e - g e_prev is stable only for g < 1 (docs/robustness.md). With
- * gain 1 it is amr_tracker_step. */
+ * sigma sqrt(g / (2 - g)). Without compensation, one period of command
+ * delay makes the error loop e' = e - g e_prev, stable only for g < 1;
+ * given the predicted pose it is e' = (1 - g) e again. With gain 1 it is
+ * amr_tracker_step. */
 amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr_traj_ref_t *now,
                             const amr_traj_ref_t *next, amr_wheel_cmd_t *out);
 

@@ -109,7 +109,10 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
 /* Exact distance from (x, y) to the trajectory's curve (lines and arcs). */
 float amr_traj_distance(const amr_traj_t *tr, float x, float y);
 
-/* Exact distance from (x, y) to the trajectory's curve (lines and arcs). */
-float amr_traj_distance(const amr_traj_t *tr, float x, float y);
+/* The same over the part of the curve whose arc length overlaps
+ * [s_lo, s_hi] (the pieces that reach into it): the cross-track error near
+ * where the reference is, at the cost of a few pieces. Never smaller than
+ * amr_traj_distance. */
+float amr_traj_distance_near(const amr_traj_t *tr, float x, float y, float s_lo, float s_hi);
 
 #endif

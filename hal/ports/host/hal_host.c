@@ -202,3 +202,37 @@ amr_err_t hal_telemetry_send(hal_ctx_t *ctx, const char *channel, const uint8_t 
     }
     return AMR_OK;
 }
+
+amr_err_t hal_host_set_peer(hal_ctx_t *ctx, const hal_peer_t *peer)
+{
+    uint32_t i = 0;
+    while (i < ctx->n_peers && ctx->peers[i].id != peer->id) {
+        ++i;
+    }
+    if (i == ctx->n_peers) {
+        if (ctx->n_peers == HAL_MAX_PEERS) {
+            return AMR_ERR_CAPACITY;
+        }
+        ctx->n_peers++;
+    }
+    ctx->peers[i] = *peer;
+    return AMR_OK;
+}
+
+uint32_t hal_peers_get(hal_ctx_t *ctx, hal_peer_t *peers, uint32_t max)
+{
+    uint32_t n = ctx->n_peers < max ? ctx->n_peers : max;
+    for (uint32_t i = 0; i < n; ++i) {
+        peers[i] = ctx->peers[i];
+    }
+    return n;
+}
+
+void hal_host_map_changed(hal_ctx_t *ctx) { ctx->map_updated = true; }
+
+bool hal_map_updated(hal_ctx_t *ctx)
+{
+    bool u = ctx->map_updated;
+    ctx->map_updated = false;
+    return u;
+}

@@ -67,6 +67,10 @@ struct hal_ctx {
     /* counters */
     uint32_t cmds_dropped;
     uint32_t watchdog_trips;  /* times the watchdog stopped the motors */
+    /* fleet and map updates (hal_peers_get, hal_map_updated; docs/fleet.md) */
+    hal_peer_t peers[HAL_MAX_PEERS]; /* latest STATE of each other robot */
+    uint32_t n_peers;
+    bool map_updated;                /* set by hal_host_map_changed */
 };
 
 /* Places the robot at (x, y, theta), wheels stopped, time 0, no faults. */
@@ -82,5 +86,12 @@ amr_err_t hal_host_set_faults(hal_ctx_t *ctx, const hal_host_faults_t *f);
 /* Moves the plant (truth) to a pose, e.g. to start aligned with a path;
  * refreshes the measurement. */
 void hal_host_set_pose(hal_ctx_t *ctx, float x, float y, float theta);
+
+/* Records what a peer's STATE said (replaces the entry with the same id;
+ * AMR_ERR_CAPACITY beyond HAL_MAX_PEERS peers). */
+amr_err_t hal_host_set_peer(hal_ctx_t *ctx, const hal_peer_t *peer);
+
+/* The simulator changed the map in place: hal_map_updated says so once. */
+void hal_host_map_changed(hal_ctx_t *ctx);
 
 #endif

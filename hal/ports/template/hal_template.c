@@ -50,3 +50,17 @@ amr_err_t hal_telemetry_send(hal_ctx_t *ctx, const char *channel, const uint8_t 
     (void)len;
     return AMR_OK;
 }
+
+uint32_t hal_peers_get(hal_ctx_t *ctx, hal_peer_t *peers, uint32_t max)
+{
+    (void)ctx;
+    (void)peers;
+    (void)max;
+    return 0u;
+}
+
+bool hal_map_updated(hal_ctx_t *ctx)
+{
+    (void)ctx;
+    return false;
+}

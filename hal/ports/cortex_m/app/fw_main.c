@@ -1,0 +1,501 @@
+/* The firmware image for the mps2-an386 board: the mission of the host's
+ * `amr_sim run` (plan, smooth, track) on the emulated board, or one plan
+ * (`amr_sim plan`), selected by the semihosting command line (QEMU
+ * -append):
+ *
+ *   plan key=value ...    one plan; prints the result, float bits in hex
+ *   run  key=value ...    the mission to the goal; telemetry framed on
+ *                         UART0, a summary at the end
+ *
+ *   map=NAME        a map linked into flash (tools/map2c.py): case_a (default),
+ *                   warehouse_256
+ *   start=X,Y goal=X,Y   metres (default: the map's mission, Case A's
+ *                   (0.75, 7.5) -> (4.7, 3.0))
+ *   algo=NAME seed=N clearance=C particles=N iterations=N waypoints=N paper=0|1
+ *
+ * Every float is printed as its IEEE-754 bits (0x%08x) so that the target
+ * test compares the host's and the target's answers bit for bit.
+ * Instructions are counted with SysTick under QEMU -icount shift=0 (one
+ * 25 MHz cycle = 40 instructions). Exit status: 0 success, 2 no path or
+ * did not arrive, 1 bad command line, 3 fault. */
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "amr/map.h"
+#include "amr/map_rom.h"
+#include "amr/mathf.h"
+#include "amr/mission.h"
+#include "amr/planner.h"
+#include "board.h"
+#include "hal_cortex_m.h"
+#include "semihost.h"
+#include "startup.h"
+
+#define INSN_PER_CYCLE 40u /* QEMU -icount shift=0: 1 ns per instruction, 25 MHz clock */
+#define MAX_TICKS 6000u
+
+typedef struct {
+    bool run;
+    const amr_map_rom_t *rom;
+    float start[2], goal[2];
+    bool have_start, have_goal;
+    amr_plan_request_t req;
+} fw_args_t;
+
+/* Everything big lives here, in .bss: the mission (its planner workspace
+ * included), the map view, the HAL context. */
+static amr_mission_t g_mission;
+static hal_ctx_t g_hal;
+static amr_map_t g_map;
+
+void board_exit(int code)
+{
+    sh_exit(code);
+}
+
+void board_fault(const char *why)
+{
+    sh_puts("fault: ");
+    sh_puts(why);
+    sh_puts("\n");
+    sh_exit(3);
+}
+
+/* --- command line ---------------------------------------------------- */
+
+/* A decimal number: [-]digits[.digits], at most 15 significant digits, so
+ * that mantissa / 10^k in double is exact before its one rounding and then
+ * (float) gives what the host's (float)strtod gives. */
+static bool parse_float(const char *s, size_t n, float *out)
+{
+    size_t i = 0;
+    bool neg = false;
+    if (i < n && (s[i] == '-' || s[i] == '+')) {
+        neg = s[i] == '-';
+        ++i;
+    }
+    uint64_t mant = 0;
+    int digits = 0, frac = 0;
+    bool dot = false, any = false;
+    for (; i < n; ++i) {
+        char c = s[i];
+        if (c == '.' && !dot) {
+            dot = true;
+            continue;
+        }
+        if (c < '0' || c > '9') {
+            return false;
+        }
+        any = true;
+        if (mant != 0u || c != '0') {
+            ++digits;
+        }
+        if (digits > 15) {
+            return false;
+        }
+        mant = mant * 10u + (uint64_t)(c - '0');
+        if (dot) {
+            ++frac;
+        }
+    }
+    if (!any || frac > 22) {
+        return false;
+    }
+    double p = 1.0;
+    for (int k = 0; k < frac; ++k) {
+        p *= 10.0;
+    }
+    double v = (double)mant / p;
+    *out = (float)(neg ? -v : v);
+    return true;
+}
+
+static bool parse_u32(const char *s, size_t n, uint32_t *out)
+{
+    uint64_t v = 0;
+    if (n == 0u || n > 10u) {
+        return false;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        if (s[i] < '0' || s[i] > '9') {
+            return false;
+        }
+        v = v * 10u + (uint64_t)(s[i] - '0');
+    }
+    if (v > 0xFFFFFFFFu) {
+        return false;
+    }
+    *out = (uint32_t)v;
+    return true;
+}
+
+static bool parse_point(const char *s, size_t n, float p[2])
+{
+    for (size_t i = 0; i < n; ++i) {
+        if (s[i] == ',') {
+            return parse_float(s, i, &p[0]) && parse_float(s + i + 1, n - i - 1u, &p[1]);
+        }
+    }
+    return false;
+}
+
+static bool key_is(const char *k, size_t kn, const char *name)
+{
+    return strlen(name) == kn && memcmp(k, name, kn) == 0;
+}
+
+static const amr_map_rom_t *find_map(const char *s, size_t n)
+{
+    for (uint32_t i = 0; i < amr_rom_map_count; ++i) {
+        if (key_is(s, n, amr_rom_maps[i]->name)) {
+            return amr_rom_maps[i];
+        }
+    }
+    return NULL;
+}
+
+static int usage(const char *what, const char *tok, size_t n)
+{
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "error: ");
+    sh_line_str(&l, what);
+    if (tok != NULL) {
+        sh_line_str(&l, " '");
+        char t[64];
+        size_t m = n < sizeof t - 1u ? n : sizeof t - 1u;
+        memcpy(t, tok, m);
+        t[m] = '\0';
+        sh_line_str(&l, t);
+        sh_line_str(&l, "'");
+    }
+    sh_line_flush(&l);
+    return 1;
+}
+
+static int parse_args(char *line, fw_args_t *a)
+{
+    memset(a, 0, sizeof *a);
+    a->rom = find_map("case_a", 6);
+    a->req.clearance = 0.15f;
+    a->req.algo = AMR_ALGO_HFAMCPSO;
+    a->req.seed = 1u;
+    int word = 0;
+    char *p = line;
+    while (*p != '\0') {
+        while (*p == ' ') {
+            ++p;
+        }
+        if (*p == '\0') {
+            break;
+        }
+        char *tok = p;
+        while (*p != '\0' && *p != ' ') {
+            ++p;
+        }
+        size_t n = (size_t)(p - tok);
+        ++word;
+        if (word == 1) {
+            continue; /* the program's name (QEMU: the -kernel file) */
+        }
+        if (word == 2) {
+            if (key_is(tok, n, "run")) {
+                a->run = true;
+            } else if (!key_is(tok, n, "plan")) {
+                return usage("unknown command (plan, run)", tok, n);
+            }
+            continue;
+        }
+        size_t kn = 0;
+        while (kn < n && tok[kn] != '=') {
+            ++kn;
+        }
+        if (kn == n) {
+            return usage("expected key=value, got", tok, n);
+        }
+        const char *v = tok + kn + 1;
+        size_t vn = n - kn - 1u;
+        uint32_t u = 0;
+        char name[16];
+        bool ok = true;
+        if (key_is(tok, kn, "map")) {
+            a->rom = find_map(v, vn);
+            ok = a->rom != NULL;
+        } else if (key_is(tok, kn, "start")) {
+            ok = parse_point(v, vn, a->start);
+            a->have_start = true;
+        } else if (key_is(tok, kn, "goal")) {
+            ok = parse_point(v, vn, a->goal);
+            a->have_goal = true;
+        } else if (key_is(tok, kn, "clearance")) {
+            ok = parse_float(v, vn, &a->req.clearance) && a->req.clearance >= 0.0f;
+        } else if (key_is(tok, kn, "algo")) {
+            ok = vn < sizeof name;
+            if (ok) {
+                memcpy(name, v, vn);
+                name[vn] = '\0';
+                ok = amr_algo_parse(name, &a->req.algo) == AMR_OK;
+            }
+        } else if (key_is(tok, kn, "seed")) {
+            ok = parse_u32(v, vn, &a->req.seed);
+        } else if (key_is(tok, kn, "particles")) {
+            ok = parse_u32(v, vn, &u) && u <= 0xFFFFu;
+            a->req.particles = (uint16_t)u;
+        } else if (key_is(tok, kn, "iterations")) {
+            ok = parse_u32(v, vn, &u) && u <= 0xFFFFu;
+            a->req.iterations = (uint16_t)u;
+        } else if (key_is(tok, kn, "waypoints")) {
+            ok = parse_u32(v, vn, &u) && u <= 0xFFFFu;
+            a->req.waypoints = (uint16_t)u;
+        } else if (key_is(tok, kn, "paper")) {
+            ok = parse_u32(v, vn, &u) && u <= 1u;
+            a->req.paper = u == 1u;
+        } else {
+            return usage("unknown key", tok, kn);
+        }
+        if (!ok) {
+            return usage("bad value", tok, n);
+        }
+    }
+    if (word < 2) {
+        return usage("missing command (plan, run)", NULL, 0);
+    }
+    if (a->rom == NULL) {
+        return usage("no such map", "case_a", 6);
+    }
+    return 0;
+}
+
+/* The mission each linked map is drawn for. */
+static void default_points(fw_args_t *a)
+{
+    bool wh = strcmp(a->rom->name, "warehouse_256") == 0;
+    if (!a->have_start) {
+        a->start[0] = wh ? 0.8f : 0.75f;
+        a->start[1] = wh ? 0.8f : 7.5f;
+    }
+    if (!a->have_goal) {
+        a->goal[0] = wh ? 12.0f : 4.7f;
+        a->goal[1] = wh ? 12.0f : 3.0f;
+    }
+}
+
+/* --- output ---------------------------------------------------------- */
+
+static void kv_u32(sh_line_t *l, const char *k, uint32_t v)
+{
+    sh_line_str(l, " ");
+    sh_line_str(l, k);
+    sh_line_str(l, "=");
+    sh_line_u32(l, v);
+}
+
+static void kv_u64(sh_line_t *l, const char *k, uint64_t v)
+{
+    sh_line_str(l, " ");
+    sh_line_str(l, k);
+    sh_line_str(l, "=");
+    sh_line_u64(l, v);
+}
+
+static void kv_f32(sh_line_t *l, const char *k, float v)
+{
+    sh_line_str(l, " ");
+    sh_line_str(l, k);
+    sh_line_str(l, "=");
+    sh_line_f32(l, v);
+}
+
+static void kv_str(sh_line_t *l, const char *k, const char *v)
+{
+    sh_line_str(l, " ");
+    sh_line_str(l, k);
+    sh_line_str(l, "=");
+    sh_line_str(l, v);
+}
+
+static void print_path(const amr_plan_result_t *r)
+{
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "path");
+    for (uint32_t i = 0; i < r->n_points; ++i) {
+        sh_line_str(&l, " ");
+        sh_line_f32(&l, r->path[2 * i]);
+        sh_line_str(&l, ",");
+        sh_line_f32(&l, r->path[2 * i + 1]);
+    }
+    sh_line_flush(&l);
+}
+
+static void print_budget(void)
+{
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "budget");
+    kv_u32(&l, "stack_used", board_stack_used());
+    kv_u32(&l, "stack_size", board_stack_size());
+    kv_u32(&l, "mission_bytes", (uint32_t)sizeof g_mission);
+    kv_u32(&l, "planner_bytes", (uint32_t)sizeof g_mission.planner);
+    kv_u32(&l, "hal_bytes", (uint32_t)sizeof g_hal);
+    sh_line_flush(&l);
+}
+
+static void print_plan(const fw_args_t *a, amr_err_t rc, const amr_plan_result_t *r,
+                       uint64_t insn)
+{
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "plan");
+    kv_str(&l, "map", a->rom->name);
+    kv_str(&l, "algo", amr_algo_name(a->req.algo));
+    kv_u32(&l, "seed", a->req.seed);
+    kv_u32(&l, "paper", a->req.paper ? 1u : 0u);
+    sh_line_str(&l, " rc=");
+    sh_line_i32(&l, (int32_t)rc);
+    kv_u32(&l, "success", r->success ? 1u : 0u);
+    kv_f32(&l, "length", r->length);
+    kv_f32(&l, "best_cost", r->best_cost);
+    kv_u32(&l, "best_iteration", r->best_iteration);
+    kv_u32(&l, "iterations", r->iterations);
+    kv_u32(&l, "evaluations", r->evaluations);
+    kv_u32(&l, "search_checks", r->search_checks);
+    kv_u32(&l, "waypoints", r->waypoints);
+    kv_u32(&l, "n_points", r->n_points);
+    kv_u64(&l, "insn", insn);
+    sh_line_flush(&l);
+    print_path(r);
+}
+
+/* --- modes ----------------------------------------------------------- */
+
+static int do_plan(const fw_args_t *a)
+{
+    amr_plan_request_t req = a->req;
+    req.map = &g_map;
+    req.start[0] = a->start[0];
+    req.start[1] = a->start[1];
+    req.goal[0] = a->goal[0];
+    req.goal[1] = a->goal[1];
+    if (hal_cm_init(&g_hal, a->start[0], a->start[1], 0.0f, 0.5f, 0.2f, MAX_TICKS) != AMR_OK) {
+        board_fault("hal_cm_init");
+    }
+    amr_plan_result_t res;
+    uint64_t c0 = hal_cm_cycles(&g_hal);
+    amr_err_t rc = amr_plan(&g_mission.planner, &req, g_mission.history, AMR_MISSION_HISTORY, &res);
+    uint64_t c1 = hal_cm_cycles(&g_hal);
+    print_plan(a, rc, &res, (c1 - c0) * INSN_PER_CYCLE);
+    print_budget();
+    if (rc == AMR_OK && res.success) {
+        return 0;
+    }
+    return rc == AMR_ERR_NO_PATH ? 2 : 1;
+}
+
+static int do_run(const fw_args_t *a)
+{
+    amr_mission_config_t cfg;
+    amr_mission_config_default(&cfg, &g_map);
+    cfg.plan = a->req;
+    cfg.plan.map = &g_map;
+    if (hal_cm_init(&g_hal, a->start[0], a->start[1], 0.0f, cfg.robot.L, 0.2f, MAX_TICKS) !=
+        AMR_OK) {
+        board_fault("hal_cm_init");
+    }
+    if (amr_mission_init(&g_mission, &g_hal, &cfg) != AMR_OK ||
+        amr_mission_set_goal(&g_mission, a->goal[0], a->goal[1]) != AMR_OK) {
+        board_fault("mission init");
+    }
+    /* the first step plans (one period, as on the host) */
+    uint64_t c0 = hal_cm_cycles(&g_hal);
+    amr_mission_state_t st = amr_mission_step(&g_mission);
+    uint64_t plan_insn = (hal_cm_cycles(&g_hal) - c0) * INSN_PER_CYCLE;
+    if (st == AMR_MISSION_TRACK) {
+        /* start aligned with the path, as amr_sim run does without --heading */
+        amr_traj_ref_t r0;
+        amr_traj_sample(&g_mission.traj, 0.0f, &r0);
+        hal_cm_set_pose(&g_hal, g_hal.pose.x, g_hal.pose.y, r0.theta);
+        hal_wait_tick(&g_hal);
+    }
+    /* a step's instructions, and those of the telemetry it sends (framing
+     * and the UART, which a real board would hand to DMA) */
+    uint64_t step_sum = 0, step_max = 0, send_sum = 0, ctl_max = 0;
+    uint32_t steps = 0;
+    while (st == AMR_MISSION_TRACK || st == AMR_MISSION_PLAN) {
+        uint64_t s0 = hal_cm_cycles(&g_hal), send0 = g_hal.send_cycles;
+        amr_mission_state_t prev = st;
+        st = amr_mission_step(&g_mission);
+        uint64_t d = (hal_cm_cycles(&g_hal) - s0) * INSN_PER_CYCLE;
+        uint64_t ds = (g_hal.send_cycles - send0) * INSN_PER_CYCLE;
+        if (prev == AMR_MISSION_TRACK && st == AMR_MISSION_TRACK) {
+            step_sum += d; /* control steps only: a replan is a plan */
+            step_max = d > step_max ? d : step_max;
+            send_sum += ds;
+            ctl_max = d - ds > ctl_max ? d - ds : ctl_max;
+            ++steps;
+        }
+        if (hal_wait_tick(&g_hal) != AMR_OK) {
+            break;
+        }
+        if (st != AMR_MISSION_TRACK && st != AMR_MISSION_PLAN) {
+            amr_mission_step(&g_mission); /* the final STATE at rest */
+        }
+    }
+    float dx = g_hal.pose.x - a->goal[0], dy = g_hal.pose.y - a->goal[1];
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "run");
+    kv_str(&l, "map", a->rom->name);
+    kv_str(&l, "algo", amr_algo_name(a->req.algo));
+    kv_u32(&l, "seed", a->req.seed);
+    kv_str(&l, "state", amr_mission_state_name(st));
+    kv_u32(&l, "ticks", g_hal.ticks);
+    kv_u32(&l, "replans", g_mission.replans);
+    kv_f32(&l, "x", g_hal.pose.x);
+    kv_f32(&l, "y", g_hal.pose.y);
+    kv_f32(&l, "theta", g_hal.pose.theta);
+    kv_f32(&l, "final_error", sqrtf(dx * dx + dy * dy));
+    kv_f32(&l, "planned_length", g_mission.plan.length);
+    kv_u32(&l, "frames", g_hal.frames_sent);
+    kv_u32(&l, "uart_bytes", g_hal.bytes_sent);
+    kv_u32(&l, "frame_errors", g_hal.frame_errors);
+    kv_u32(&l, "telemetry_errors", g_mission.telemetry_errors);
+    kv_u32(&l, "overruns", g_hal.overruns);
+    kv_u32(&l, "watchdog_trips", g_hal.watchdog_trips);
+    sh_line_flush(&l);
+    sh_line_init(&l);
+    sh_line_str(&l, "insn");
+    kv_u64(&l, "plan", plan_insn);
+    kv_u32(&l, "control_steps", steps);
+    kv_u64(&l, "step_mean", steps ? step_sum / steps : 0u);
+    kv_u64(&l, "step_max", step_max);
+    kv_u64(&l, "send_mean", steps ? send_sum / steps : 0u);
+    kv_u64(&l, "control_mean", steps ? (step_sum - send_sum) / steps : 0u);
+    kv_u64(&l, "control_max", ctl_max);
+    sh_line_flush(&l);
+    print_path(&g_mission.plan);
+    print_budget();
+    return st == AMR_MISSION_ARRIVED ? 0 : 2;
+}
+
+int main(void)
+{
+    static char line[256];
+    fw_args_t a;
+    int n = sh_cmdline(line, sizeof line);
+    if (n < 0) {
+        line[0] = '\0';
+    }
+    int rc = parse_args(line, &a);
+    if (rc != 0) {
+        return rc;
+    }
+    default_points(&a);
+    if (amr_map_init_rom(&g_map, a.rom->width, a.rom->height, a.rom->resolution, a.rom->origin_x,
+                         a.rom->origin_y, a.rom->bits, a.rom->bytes) != AMR_OK) {
+        board_fault("map");
+    }
+    return a.run ? do_run(&a) : do_plan(&a);
+}

@@ -1,0 +1,191 @@
+/* Cortex-M port: SysTick time, UART telemetry, the plant port. */
+#include "hal_cortex_m.h"
+
+#include <string.h>
+
+#include "amr/mathf.h"
+#include "board.h"
+
+/* Periods elapsed, counted by the SysTick interrupt: the one piece of
+ * state an interrupt handler needs outside the context. */
+static volatile uint32_t g_systick_periods;
+
+void SysTick_Handler(void)
+{
+    g_systick_periods = g_systick_periods + 1u;
+}
+
+static void uart_init(void)
+{
+    UART_BAUDDIV = 16u; /* the smallest divider the CMSDK UART accepts */
+    UART_CTRL = UART_CTRL_TXEN;
+}
+
+void hal_cm_uart_write(const uint8_t *data, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; ++i) {
+        while (UART_STATE & UART_STATE_TXFULL) {
+        }
+        UART_DATA = data[i];
+    }
+}
+
+amr_err_t hal_cm_init(hal_ctx_t *ctx, float x, float y, float theta, float L, float ts,
+                      uint32_t max_ticks)
+{
+    if (ctx == NULL || !amr_isfinitef(x) || !amr_isfinitef(y) || !amr_isfinitef(theta) ||
+        !(L > 0.0f) || !(ts > 0.0f)) {
+        return AMR_ERR_ARG;
+    }
+    float cycles = ts * (float)BOARD_CPU_HZ;
+    if (!(cycles >= 1000.0f && cycles <= 16777216.0f)) {
+        return AMR_ERR_RANGE; /* SysTick's reload is 24 bits */
+    }
+    memset(ctx, 0, sizeof *ctx);
+    ctx->pose.x = x;
+    ctx->pose.y = y;
+    ctx->pose.theta = amr_wrap_pi(theta);
+    ctx->L = L;
+    ctx->ts = ts;
+    ctx->max_ticks = max_ticks;
+    ctx->period_cycles = (uint32_t)(cycles + 0.5f);
+    uart_init();
+    SYST_CSR = 0u;
+    SYST_RVR = ctx->period_cycles - 1u;
+    SYST_CVR = 0u;
+    g_systick_periods = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+    /* the counter reads 0 until it has loaded the reload value: time 0 is
+     * when it has (else the first reload would look like a period) */
+    while (SYST_CVR == 0u) {
+    }
+    return AMR_OK;
+}
+
+void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta)
+{
+    ctx->pose.x = x;
+    ctx->pose.y = y;
+    ctx->pose.theta = amr_wrap_pi(theta);
+}
+
+uint64_t hal_cm_cycles(const hal_ctx_t *ctx)
+{
+    uint32_t p, v;
+    do {
+        p = g_systick_periods;
+        v = SYST_CVR;
+    } while (p != g_systick_periods);
+    /* a wrap between the two reads of the loop is caught by the re-read;
+     * one just before reading CVR shows as a pending count: accept it */
+    return (uint64_t)p * ctx->period_cycles + (uint64_t)(ctx->period_cycles - 1u - v);
+}
+
+uint64_t hal_time_us(hal_ctx_t *ctx)
+{
+    return hal_cm_cycles(ctx) / (BOARD_CPU_HZ / 1000000u);
+}
+
+float hal_period_s(hal_ctx_t *ctx)
+{
+    return ctx->ts;
+}
+
+/* The plant over one period with the command the motors hold, as the host
+ * port does it (hal/ports/host/hal_host.c without faults). */
+static void plant_period(hal_ctx_t *ctx)
+{
+    if (ctx->cmd_valid && ctx->ticks - ctx->cmd_tick >= HAL_CM_WATCHDOG_TICKS) {
+        ctx->cmd_valid = false;
+        memset(&ctx->cmd, 0, sizeof ctx->cmd);
+        ctx->watchdog_trips++;
+    }
+    float vr = ctx->cmd_valid ? ctx->cmd.v_r : 0.0f;
+    float vl = ctx->cmd_valid ? ctx->cmd.v_l : 0.0f;
+    float th0 = ctx->pose.theta;
+    amr_plant_step(&ctx->pose, vr, vl, ctx->L, ctx->ts);
+    ctx->v = 0.5f * (vr + vl);
+    ctx->w = amr_wrap_pi(ctx->pose.theta - th0) / ctx->ts;
+    ctx->ticks++;
+}
+
+amr_err_t hal_wait_tick(hal_ctx_t *ctx)
+{
+    if (ctx->ticks >= ctx->max_ticks) {
+        return AMR_ERR_STATE;
+    }
+    /* sleep until the period the firmware is in has ended */
+    while (g_systick_periods <= ctx->ticks) {
+        __asm__ volatile("wfi");
+    }
+    /* the plant runs every period that has passed, so a firmware that
+     * overran its period sees the robot where it would be */
+    plant_period(ctx);
+    while (g_systick_periods > ctx->ticks && ctx->ticks < ctx->max_ticks) {
+        ctx->overruns++;
+        plant_period(ctx);
+    }
+    return AMR_OK;
+}
+
+amr_err_t hal_motors_set(hal_ctx_t *ctx, const hal_wheel_cmd_t *cmd)
+{
+    if (cmd == NULL || !amr_isfinitef(cmd->v_r) || !amr_isfinitef(cmd->v_l) ||
+        !amr_isfinitef(cmd->tau_r) || !amr_isfinitef(cmd->tau_l)) {
+        return AMR_ERR_ARG;
+    }
+    ctx->cmd = *cmd;
+    ctx->cmd_tick = ctx->ticks;
+    ctx->cmd_valid = true;
+    return AMR_OK;
+}
+
+void hal_motors_stop(hal_ctx_t *ctx)
+{
+    memset(&ctx->cmd, 0, sizeof ctx->cmd);
+    ctx->cmd_valid = false;
+}
+
+amr_err_t hal_pose_get(hal_ctx_t *ctx, hal_pose_t *pose)
+{
+    pose->x = ctx->pose.x;
+    pose->y = ctx->pose.y;
+    pose->theta = ctx->pose.theta;
+    pose->v = ctx->v;
+    pose->w = ctx->w;
+    return AMR_OK;
+}
+
+amr_err_t hal_telemetry_send(hal_ctx_t *ctx, const char *channel, const uint8_t *data,
+                             uint32_t len)
+{
+    uint64_t c0 = hal_cm_cycles(ctx);
+    int32_t n = amr_frame_encode(ctx->frame, sizeof ctx->frame, (int64_t)(c0 / (BOARD_CPU_HZ / 1000000u)),
+                                 channel, data, len);
+    if (n < 0) {
+        ctx->frame_errors++;
+        return (amr_err_t)n;
+    }
+    hal_cm_uart_write(ctx->frame, (uint32_t)n);
+    ctx->frames_sent++;
+    ctx->bytes_sent += (uint32_t)n;
+    ctx->send_cycles += hal_cm_cycles(ctx) - c0;
+    return AMR_OK;
+}
+
+/* One robot per board: no fleet link on this port yet (a second UART
+ * receiving the peers' STATE frames would fill this). */
+uint32_t hal_peers_get(hal_ctx_t *ctx, hal_peer_t *peers, uint32_t max)
+{
+    (void)ctx;
+    (void)peers;
+    (void)max;
+    return 0u;
+}
+
+/* The map is in flash: it never changes under the firmware. */
+bool hal_map_updated(hal_ctx_t *ctx)
+{
+    (void)ctx;
+    return false;
+}

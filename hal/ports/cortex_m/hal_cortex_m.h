@@ -1,0 +1,61 @@
+/* Cortex-M port of the HAL (hal.h) for the mps2-an386 board under QEMU:
+ *   time       SysTick interrupts every Ts on the processor clock;
+ *              hal_wait_tick sleeps (WFI) until the next one
+ *   telemetry  each message framed (amr/frame.h) and written to UART0
+ *   plant      the motors and odometry are simulated by the same kinematic
+ *              plant as the host port (amr_plant_step, Eqs. 3-5), with the
+ *              motor driver's watchdog (a command drives at most 2 Ts), so
+ *              the whole mission runs on the emulated board
+ * One context per robot, caller-owned; the SysTick interrupt is the only
+ * state outside it (a counter of periods). */
+#ifndef AMR_HAL_CORTEX_M_H
+#define AMR_HAL_CORTEX_M_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "amr/frame.h"
+#include "amr/kinematics.h"
+#include "hal.h"
+
+#define HAL_CM_WATCHDOG_TICKS 2u
+
+struct hal_ctx {
+    /* plant port */
+    amr_pose_t pose;          /* simulated robot (truth = odometry here) */
+    float v, w;               /* platform speed and turn rate of the last period */
+    hal_wheel_cmd_t cmd;      /* the command the motors hold */
+    uint32_t cmd_tick;        /* period at which it arrived */
+    bool cmd_valid;
+    float L;                  /* wheel base, m */
+    /* time */
+    float ts;                 /* s */
+    uint32_t period_cycles;   /* SysTick reload + 1 */
+    uint32_t ticks;           /* periods the plant has run */
+    uint32_t max_ticks;       /* hal_wait_tick refuses beyond this */
+    uint32_t overruns;        /* periods the firmware missed (plant caught up) */
+    /* telemetry */
+    uint8_t frame[AMR_FRAME_MAX_BYTES];
+    uint32_t frames_sent;
+    uint32_t bytes_sent;
+    uint32_t frame_errors;    /* messages that did not fit a frame */
+    uint64_t send_cycles;     /* cycles spent framing and writing telemetry */
+    uint32_t watchdog_trips;
+};
+
+/* Starts SysTick at Ts and the UART; places the simulated robot. */
+amr_err_t hal_cm_init(hal_ctx_t *ctx, float x, float y, float theta, float L, float ts,
+                      uint32_t max_ticks);
+
+/* Moves the simulated robot (to start aligned with a path). */
+void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta);
+
+/* Processor cycles since hal_cm_init (SysTick periods and the counter);
+ * under QEMU -icount shift=0 one cycle of the 25 MHz clock is 40
+ * instructions. */
+uint64_t hal_cm_cycles(const hal_ctx_t *ctx);
+
+/* Writes raw bytes to the UART (blocking). */
+void hal_cm_uart_write(const uint8_t *data, uint32_t n);
+
+#endif

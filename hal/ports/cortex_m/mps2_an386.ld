@@ -1,0 +1,19 @@
+/* Link layout for QEMU's mps2-an386 (DESIGN.md 7): code at 0x00000000,
+ * RAM at 0x20000000, 4 MiB each on the board. The firmware is held to a
+ * real chip's budget instead: 128 KiB of flash, 64 KiB of RAM for .data +
+ * .bss, and a separate stack region below the top of RAM; the link fails
+ * when an image does not fit. */
+MEMORY
+{
+    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
+}
+
+AMR_FLASH_BUDGET = 128K;
+AMR_RAM_BUDGET   = 64K;
+AMR_STACK_SIZE   = DEFINED(AMR_STACK_SIZE) ? AMR_STACK_SIZE : 16K;
+
+INCLUDE sections.ld
+
+ASSERT(_flash_used <= AMR_FLASH_BUDGET, "firmware: flash over the 128 KiB budget")
+ASSERT(_ebss - _sdata <= AMR_RAM_BUDGET, "firmware: .data + .bss over the 64 KiB budget")

@@ -1,0 +1,31 @@
+# Target tests (ctest -L target, in the cortex-m4 build): the firmware image
+# under QEMU mps2-an386, compared bit for bit with the host build's amr_sim
+# (AMR_HOST_SIM; `make test` builds the host first). tests/target/README.md.
+find_program(AMR_QEMU qemu-system-arm REQUIRED)
+find_program(AMR_ARM_NM arm-none-eabi-nm REQUIRED)
+set(AMR_HOST_SIM "${PROJECT_SOURCE_DIR}/build/host-release/sim_host/amr_sim" CACHE FILEPATH
+    "The host build's amr_sim the target is compared with")
+
+set(_check ${AMR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/target_check.py)
+set(_common --elf $<TARGET_FILE:amr_fw> --qemu ${AMR_QEMU} --nm ${AMR_ARM_NM} --host-sim ${AMR_HOST_SIM}
+    --lcmtypes ${PROJECT_BINARY_DIR}/lcmtypes)
+
+function(amr_target_test name)
+  add_test(NAME ${name} COMMAND ${_check} ${ARGN} ${_common})
+  set_tests_properties(${name} PROPERTIES LABELS target TIMEOUT 900)
+endfunction()
+
+# Case A: the default planner (as amr_sim plan), the paper's five in paper
+# mode, the whole mission with its telemetry; the 256 x 256 budget map.
+amr_target_test(target_plan_case_a plan algo=hfamcpso seed=1)
+foreach(algo pso cpso mcpso fa hfamcpso)
+  amr_target_test(target_plan_case_a_paper_${algo} plan algo=${algo} seed=3 paper=1)
+endforeach()
+amr_target_test(target_plan_case_a_ga plan algo=ga seed=2)
+amr_target_test(target_plan_warehouse_256 plan map=warehouse_256 algo=hfamcpso seed=1)
+amr_target_test(target_run_case_a run algo=hfamcpso seed=1)
+amr_target_test(target_bad_command_lines errors)
+amr_target_test(target_no_heap noheap)
+add_test(NAME target_no_heap_stm32f4 COMMAND ${_check} noheap --elf $<TARGET_FILE:amr_fw_stm32f4>
+         --nm ${AMR_ARM_NM})
+set_tests_properties(target_no_heap_stm32f4 PROPERTIES LABELS target)

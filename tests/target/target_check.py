@@ -1,0 +1,259 @@
+#!/usr/bin/env python3
+"""Target tests (ctest -L target): the firmware image under QEMU mps2-an386
+against the host build, bit for bit.
+
+  plan     one plan on the target and with the host's `amr_sim plan`: the
+           same path, length, cost and counters, every float compared by its
+           IEEE-754 bits (the target prints bits; the host prints %.9g, which
+           round-trips a float exactly)
+  run      the whole mission on the target, its UART telemetry decoded by
+           tools/uart_bridge.py, against `amr_sim run --log`: every PATH,
+           CONVERGENCE, WHEEL_CMD, STATE and EVENT message identical except
+           utime (the target's clock is SysTick; the host's is simulated)
+  errors   bad command lines: exit 1 and one "error:" line, never a hang
+  noheap   the ELF links no allocator and no stdio
+
+Exit status 0 pass, 1 fail (with the first difference printed).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+from typing import Sequence
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(REPO, "tools"))
+
+MAPS = {"case_a": ("maps/case_a.yaml", (0.75, 7.5), (4.7, 3.0)),
+        "warehouse_256": ("maps/warehouse_256.yaml", (0.8, 0.8), (12.0, 12.0))}
+
+
+def f32_bits(v: float) -> int:
+    """IEEE-754 single bits of v (v must be exactly a float32, as %.9g gives)."""
+    return struct.unpack("<I", struct.pack("<f", v))[0]
+
+
+def qemu(args: argparse.Namespace, fw_args: str, uart: str) -> tuple[int, str]:
+    """Runs the ELF under QEMU; returns (exit status, semihosting output)."""
+    cmd = [args.qemu, "-machine", "mps2-an386", "-nographic", "-monitor", "none",
+           "-semihosting-config", "enable=on,target=native",
+           "-icount", "shift=0,sleep=off", "-serial", f"file:{uart}",
+           "-kernel", args.elf, "-append", fw_args]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout)
+    return p.returncode, p.stdout + p.stderr
+
+
+def parse_kv(line: str) -> dict[str, str]:
+    """'plan a=1 b=2' -> {'a': '1', 'b': '2'}."""
+    out = {}
+    for tok in line.split()[1:]:
+        k, _, v = tok.partition("=")
+        out[k] = v
+    return out
+
+
+def target_lines(text: str) -> dict[str, str]:
+    """First line of each kind (plan, run, path, insn, budget) of the output."""
+    lines: dict[str, str] = {}
+    for ln in text.splitlines():
+        if ln and ln.split()[0] not in lines:
+            lines[ln.split()[0]] = ln
+    return lines
+
+
+def host_args(mapname: str, kv: dict[str, str]) -> list[str]:
+    yaml_path, start, goal = MAPS[mapname]
+    a = ["--map", os.path.join(REPO, yaml_path), "--start", "%g,%g" % start, "--goal", "%g,%g" % goal]
+    for k in ("algo", "seed", "clearance", "particles", "iterations", "waypoints"):
+        if k in kv:
+            a += [f"--{k}", kv[k]]
+    if kv.get("paper") == "1":
+        a.append("--paper")
+    return a
+
+
+def fail(msg: str) -> int:
+    print("FAIL: " + msg)
+    return 1
+
+
+def check_plan(args: argparse.Namespace, fw: str) -> int:
+    kv = dict(t.split("=", 1) for t in fw.split() if "=" in t)
+    mapname = kv.get("map", "case_a")
+    with tempfile.TemporaryDirectory() as tmp:
+        rc_t, out = qemu(args, "plan " + fw, os.path.join(tmp, "uart.bin"))
+    lines = target_lines(out)
+    if "plan" not in lines or "path" not in lines:
+        return fail(f"target printed no result (exit {rc_t}):\n{out}")
+    t = parse_kv(lines["plan"])
+    tpath = [tuple(int(c, 16) for c in p.split(",")) for p in lines["path"].split()[1:]]
+    h = subprocess.run([args.host_sim, "plan"] + host_args(mapname, kv), capture_output=True,
+                       text=True, timeout=args.timeout)
+    if h.returncode not in (0, 2):
+        return fail(f"host amr_sim plan exit {h.returncode}: {h.stderr.strip()}")
+    hj = json.loads(h.stdout)
+    print(f"target: {lines['plan']}")
+    print(f"host:   success {hj['success']} length {hj['length']} evaluations {hj['evaluations']}")
+    if rc_t != h.returncode:
+        return fail(f"exit status: target {rc_t}, host {h.returncode}")
+    if (t["success"] == "1") != hj["success"]:
+        return fail(f"success: target {t['success']}, host {hj['success']}")
+    for k_t, k_h in (("length", "length"), ("best_cost", "best_cost")):
+        if int(t[k_t], 16) != f32_bits(hj[k_h]):
+            return fail(f"{k_t}: target {t[k_t]}, host {hj[k_h]} = 0x{f32_bits(hj[k_h]):08x}")
+    for k_t, k_h in (("evaluations", "evaluations"), ("iterations", "iterations"),
+                     ("best_iteration", "best_iteration"), ("search_checks", "search_checks"),
+                     ("waypoints", "optimizer_waypoints")):
+        if int(t[k_t]) != int(hj[k_h]):
+            return fail(f"{k_t}: target {t[k_t]}, host {hj[k_h]}")
+    hpath = [(f32_bits(x), f32_bits(y)) for x, y in hj["waypoints"]]
+    if tpath != hpath:
+        return fail(f"path differs:\n target {tpath}\n host   {hpath}")
+    print(f"PASS: {len(tpath)} path points bit-identical; {int(t['insn']):,} instructions on the target")
+    return 0
+
+
+def load_messages(path: str, lcmtypes: str | None) -> list[tuple[str, bytes]]:
+    """(channel, payload with utime zeroed) of every amr_msgs event of a log."""
+    import lcm
+    import amrlog
+    msgs = amrlog.import_msgs(lcmtypes)
+    types = {}
+    for name in amrlog.EXPECTED_TYPES:
+        cls = getattr(msgs, name)
+        types[cls._get_packed_fingerprint()] = cls
+    out = []
+    for ev in lcm.EventLog(path, "r"):
+        cls = types.get(ev.data[:8])
+        if cls is None:
+            continue
+        msg = cls.decode(ev.data)
+        if hasattr(msg, "utime"):
+            msg.utime = 0
+        out.append((ev.channel, msg.encode()))
+    return out
+
+
+def check_run(args: argparse.Namespace, fw: str) -> int:
+    kv = dict(t.split("=", 1) for t in fw.split() if "=" in t)
+    mapname = kv.get("map", "case_a")
+    with tempfile.TemporaryDirectory() as tmp:
+        uart = os.path.join(tmp, "uart.bin")
+        rc_t, out = qemu(args, "run " + fw, uart)
+        lines = target_lines(out)
+        if "run" not in lines:
+            return fail(f"target printed no summary (exit {rc_t}):\n{out}")
+        print("target: " + lines["run"])
+        print("target: " + lines.get("insn", ""))
+        tlog = os.path.join(tmp, "target.lcm")
+        b = subprocess.run([sys.executable, os.path.join(REPO, "tools", "uart_bridge.py"), uart,
+                            "--log", tlog], capture_output=True, text=True, timeout=args.timeout)
+        if b.returncode != 0:
+            return fail(f"uart_bridge exit {b.returncode}: {b.stdout}{b.stderr}")
+        bridge = json.loads(b.stdout)
+        print("bridge: " + b.stdout.strip())
+        if bridge["bytes_skipped"] or bridge["crc_errors"]:
+            return fail("the UART stream had damaged frames")
+        hlog = os.path.join(tmp, "host.lcm")
+        h = subprocess.run([args.host_sim, "run"] + host_args(mapname, kv) +
+                           ["--lcm-url", "none", "--log", hlog],
+                           capture_output=True, text=True, timeout=args.timeout)
+        if h.returncode not in (0, 2):
+            return fail(f"host amr_sim run exit {h.returncode}: {h.stderr.strip()}")
+        hj = json.loads(h.stdout)
+        t = parse_kv(lines["run"])
+        if (rc_t == 0) != (h.returncode == 0) or t["state"] != hj["state"]:
+            return fail(f"outcome: target {t['state']} (exit {rc_t}), host {hj['state']} "
+                        f"(exit {h.returncode})")
+        if int(t["ticks"]) != hj["ticks"]:
+            return fail(f"ticks: target {t['ticks']}, host {hj['ticks']}")
+        if int(t["final_error"], 16) != f32_bits(hj["final_error"]):
+            return fail(f"final_error: target {t['final_error']}, host {hj['final_error']}")
+        tm = load_messages(tlog, args.lcmtypes)
+        hm = [m for m in load_messages(hlog, args.lcmtypes) if not m[0].endswith("/TRUTH")]
+    if len(tm) != len(hm):
+        from collections import Counter
+        return fail(f"{len(tm)} messages from the target, {len(hm)} from the host: "
+                    f"{Counter(c for c, _ in tm)} vs {Counter(c for c, _ in hm)}")
+    for i, (a, b) in enumerate(zip(tm, hm)):
+        if a != b:
+            return fail(f"message {i} differs: target {a[0]}, host {b[0]}")
+    print(f"PASS: {len(tm)} telemetry messages identical (utime aside); {t['ticks']} ticks, "
+          f"state {t['state']}")
+    return 0
+
+
+def check_errors(args: argparse.Namespace) -> int:
+    # (command line, what the one line must name)
+    bad = [("fly", "unknown command (plan, run) 'fly'"),
+           ("plan algo=nope", "bad value 'algo=nope'"),
+           ("plan seed=-1", "bad value 'seed=-1'"),
+           ("plan seed=4294967296", "bad value 'seed=4294967296'"),
+           ("plan map=mars", "bad value 'map=mars'"),
+           ("run start=1,x", "bad value 'start=1,x'"),
+           ("run goal=1", "bad value 'goal=1'"),
+           ("plan clearance=nan", "bad value 'clearance=nan'"),
+           ("plan clearance=-0.1", "bad value 'clearance=-0.1'"),
+           ("plan particles=99999999", "bad value 'particles=99999999'"),
+           ("plan paper=2", "bad value 'paper=2'"),
+           ("plan what", "expected key=value, got 'what'"),
+           ("plan colour=red", "unknown key 'colour'"),
+           ("", "missing command (plan, run)")]
+    with tempfile.TemporaryDirectory() as tmp:
+        for fw, want in bad:
+            rc, out = qemu(args, fw, os.path.join(tmp, "uart.bin"))
+            lines = [ln for ln in out.splitlines() if ln.strip()]
+            if rc != 1 or len(lines) != 1 or lines[0] != "error: " + want:
+                return fail(f"'{fw}': exit {rc}, output {out!r}, wanted 'error: {want}'")
+            print(f"'{fw}': {lines[0]}")
+    print(f"PASS: {len(bad)} bad command lines, exit 1 and one line each")
+    return 0
+
+
+def check_noheap(args: argparse.Namespace) -> int:
+    nm = subprocess.run([args.nm, "-C", args.elf], capture_output=True, text=True, check=True)
+    syms = {ln.split()[-1] for ln in nm.stdout.splitlines() if ln.strip()}
+    banned = sorted(s for s in syms if s in {"malloc", "_malloc_r", "free", "_free_r", "calloc",
+                                               "realloc", "_sbrk", "_sbrk_r", "printf", "puts",
+                                               "fopen", "_impure_ptr", "__sinit"})
+    if banned:
+        return fail(f"{args.elf} links {banned}")
+    print(f"PASS: {os.path.basename(args.elf)}: no allocator, no stdio ({len(syms)} symbols)")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="Firmware under QEMU against the host build.")
+    ap.add_argument("check", choices=("plan", "run", "errors", "noheap"))
+    ap.add_argument("fw_args", nargs="*", help="firmware key=value arguments (plan, run)")
+    ap.add_argument("--elf", required=True)
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--host-sim", help="the host build's amr_sim (plan, run)")
+    ap.add_argument("--lcmtypes", help="directory with the generated amr_msgs Python package")
+    ap.add_argument("--timeout", type=float, default=300.0)
+    args = ap.parse_args(argv)
+    fw = " ".join(args.fw_args)
+    if args.check in ("plan", "run") and not (args.host_sim and os.access(args.host_sim, os.X_OK)):
+        return fail(f"--host-sim: '{args.host_sim}' is not an executable (build the host first: "
+                    "make build)")
+    try:
+        if args.check == "plan":
+            return check_plan(args, fw)
+        if args.check == "run":
+            return check_run(args, fw)
+        if args.check == "errors":
+            return check_errors(args)
+        return check_noheap(args)
+    except subprocess.TimeoutExpired as exc:
+        return fail(f"timed out: {exc.cmd[0]} after {exc.timeout} s")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,258 @@
+/* Suite "fleet" (issue 8): the multi-objective cost's terms against values
+ * computed by hand on analytic paths; the map-update replan decision; the
+ * peer rules of the mission (hold, stop short of an occupied goal). */
+#include <math.h>
+#include <string.h>
+
+#include "amr/mission.h"
+#include "amr/objective.h"
+#include "amr_check.h"
+#include "hal_host.h"
+
+#define PI_D 3.14159265358979323846
+
+#define W 200
+#define H 100
+static uint8_t g_bits[AMR_MAP_BYTES(W, H)];
+static amr_mission_t g_m;
+
+static void empty_map(amr_map_t *m)
+{
+    ck_assert_int_eq(amr_map_init(m, W, H, 0.05f, 0.0f, 0.0f, g_bits, sizeof g_bits), AMR_OK);
+}
+
+/* length, turning and the stop-turn-go energy of an L-shaped path:
+ * (1, 1) -> (5, 1) -> (5, 2): segments of 4 m and 1 m, one turn of pi/2. */
+START_TEST(objective_terms_of_an_l_path)
+{
+    amr_objective_t o;
+    amr_objective_default(&o);
+    ck_assert(amr_objective_is_length(&o));
+    const float xy[] = {1, 1, 5, 1, 5, 2};
+    amr_objective_terms_t t;
+    amr_objective_terms(&o, NULL, 0.15f, xy, 3, &t);
+    double rm = 0.035 * 1.130, ki = 2.0 * 0.035 / 0.25 * 0.36;
+    /* 4 m: a sqrt(a l) = 1.41 > v_max: trapezoid, v_p = 0.4; 1 m: sqrt(0.5) = 0.707 > 0.4 too */
+    double e_seg = rm * rm * 0.5 * 0.4 * 2.0;
+    /* pi/2 at alpha 2: w_p = sqrt(2 pi / 2) = 1.772 < 4.8 */
+    double e_turn = ki * ki * 2.0 * sqrt(2.0 * PI_D / 2.0);
+    ck_assert_double_eq_tol(t.length, 5.0, 1e-6);
+    ck_assert_double_eq_tol(t.smooth, PI_D / 2.0, 1e-6);
+    ck_assert_double_eq_tol(t.energy, e_seg + e_turn, 1e-6 * (e_seg + e_turn));
+    ck_assert(t.clearance == 0.0f); /* no map: no term */
+    /* a short segment has a triangular profile: v_p = sqrt(a l) */
+    const float sh[] = {0, 0, 0.1f, 0};
+    amr_objective_terms(&o, NULL, 0.0f, sh, 2, &t);
+    ck_assert_double_eq_tol(t.energy, rm * rm * 0.5 * sqrt(0.5 * 0.1), 1e-9);
+    ck_assert(t.smooth == 0.0f);
+    /* the weighted sum */
+    o.w_smooth = 2.0f;
+    o.w_energy = 10.0f;
+    amr_objective_terms(&o, NULL, 0.15f, xy, 3, &t);
+    ck_assert(!amr_objective_is_length(&o));
+    ck_assert_double_eq_tol(amr_objective_value(&o, &t), 5.0 + PI_D + 10.0 * (e_seg + e_turn), 1e-5);
+}
+END_TEST
+
+/* One occupied cell [5, 5.05] x [1.2, 1.25] above the segment (1, 1) ->
+ * (9, 1): d = 0.2, c = 0.15, band 0.3: res (1 - 0.05 / 0.3)^2. A straight
+ * turn back (180 degrees) counts pi. */
+START_TEST(objective_clearance_and_turn_back)
+{
+    amr_map_t m;
+    empty_map(&m);
+    amr_map_set(&m, 100, 24, true);
+    amr_objective_t o;
+    amr_objective_default(&o);
+    amr_objective_terms_t t;
+    const float xy[] = {1, 1, 9, 1};
+    amr_objective_terms(&o, &m, 0.15f, xy, 2, &t);
+    double u = (0.2 - 0.15) / 0.3;
+    ck_assert_double_eq_tol(t.clearance, 0.05 * (1 - u) * (1 - u), 1e-6);
+    /* beyond c + band: nothing */
+    amr_objective_terms(&o, &m, 0.15f, (const float[]){1, 0.5f, 9, 0.5f}, 2, &t);
+    ck_assert(t.clearance == 0.0f);
+    /* within c: the full res */
+    amr_objective_terms(&o, &m, 0.3f, xy, 2, &t);
+    ck_assert_double_eq_tol(t.clearance, 0.05, 1e-7);
+    amr_objective_terms(&o, NULL, 0.0f, (const float[]){1, 1, 3, 1, 2, 1}, 3, &t);
+    ck_assert_double_eq_tol(t.smooth, PI_D, 1e-6);
+    /* bad weights */
+    o.w_length = 0.0f;
+    ck_assert_int_eq(amr_objective_check(&o), AMR_ERR_ARG);
+    o.w_energy = -1.0f;
+    ck_assert_int_eq(amr_objective_check(&o), AMR_ERR_ARG);
+}
+END_TEST
+
+/* The energy-weighted planner trades length for fewer, smaller turns. */
+START_TEST(energy_weight_lowers_the_energy_term)
+{
+    amr_map_t m;
+    empty_map(&m);
+    for (int cy = 0; cy < 70; ++cy)
+        for (int cx = 95; cx < 105; ++cx) amr_map_set(&m, cx, cy, true);
+    static amr_planner_t pl;
+    amr_plan_request_t r;
+    memset(&r, 0, sizeof r);
+    r.map = &m;
+    r.start[0] = 2.0f;
+    r.start[1] = 1.0f;
+    r.goal[0] = 8.0f;
+    r.goal[1] = 1.0f;
+    r.clearance = 0.15f;
+    r.algo = AMR_ALGO_HFAMCPSO;
+    r.seed = 3;
+    amr_plan_result_t a, b;
+    ck_assert_int_eq(amr_plan(&pl, &r, NULL, 0, &a), AMR_OK);
+    amr_objective_t o;
+    amr_objective_default(&o);
+    o.w_energy = 100.0f;
+    r.objective = &o;
+    ck_assert_int_eq(amr_plan(&pl, &r, NULL, 0, &b), AMR_OK);
+    amr_objective_terms_t ta, tb;
+    amr_objective_terms(&o, NULL, 0.15f, a.path, a.n_points, &ta);
+    amr_objective_terms(&o, NULL, 0.15f, b.path, b.n_points, &tb);
+    ck_assert(tb.energy <= ta.energy);
+    ck_assert(amr_objective_value(&o, &tb) <= amr_objective_value(&o, &ta) + 1e-5f);
+    ck_assert(b.success);
+    /* a length-only objective is the plain planner, bit for bit */
+    amr_objective_default(&o);
+    ck_assert_int_eq(amr_plan(&pl, &r, NULL, 0, &b), AMR_OK);
+    ck_assert_uint_eq(a.n_points, b.n_points);
+    ck_assert(memcmp(a.path, b.path, sizeof(float) * 2u * a.n_points) == 0);
+}
+END_TEST
+
+/* The replan decision: the chords of a straight reference are free, then
+ * blocked once a wall appears across them, and free again from beyond it. */
+START_TEST(path_free_after_a_map_update)
+{
+    amr_map_t m;
+    empty_map(&m);
+    static amr_traj_t tr;
+    amr_traj_limits_t lim;
+    amr_traj_limits_default(&lim);
+    const float xy[] = {1, 2.5f, 9, 2.5f};
+    ck_assert_int_eq(amr_traj_build(&tr, &m, 0.15f, xy, 2, &lim), AMR_OK);
+    ck_assert(amr_mission_path_free(&tr, &m, 0.15f, 1.0f, 2.5f, 0.0f, 0.2f));
+    for (int cy = 40; cy < 60; ++cy) amr_map_set(&m, 120, cy, true); /* x 6.0-6.05 */
+    ck_assert(!amr_mission_path_free(&tr, &m, 0.15f, 1.0f, 2.5f, 0.0f, 0.2f));
+    /* from the end of the reference (past the wall) nothing lies ahead */
+    ck_assert(amr_mission_path_free(&tr, &m, 0.15f, 9.0f, 2.5f, tr.duration, 0.2f));
+    ck_assert(!amr_mission_path_free(&tr, &m, 0.15f, 1.0f, 2.5f, 0.0f, 0.0f));
+}
+END_TEST
+
+/* The mission on the host port: a wall appears across its path; the HAL
+ * says so once, the mission replans from where it is and arrives. */
+START_TEST(mission_replans_when_the_map_changes)
+{
+    amr_map_t m;
+    empty_map(&m);
+    static hal_ctx_t hal;
+    ck_assert_int_eq(hal_host_init(&hal, 1.0f, 2.5f, 0.0f, 0.25f, 0.2f, 5000), AMR_OK);
+    amr_mission_config_t cfg;
+    amr_mission_config_default(&cfg, &m);
+    ck_assert_int_eq(amr_mission_init(&g_m, &hal, &cfg), AMR_OK);
+    ck_assert_int_eq(amr_mission_set_goal(&g_m, 9.0f, 2.5f), AMR_OK);
+    ck_assert(!hal_map_updated(&hal));
+    amr_mission_state_t st = amr_mission_step(&g_m);
+    for (int k = 0; k < 10 && st == AMR_MISSION_TRACK; ++k) {
+        hal_wait_tick(&hal);
+        st = amr_mission_step(&g_m);
+    }
+    ck_assert_int_eq(st, AMR_MISSION_TRACK);
+    /* an unrelated change: no replan */
+    amr_map_set(&m, 10, 95, true);
+    hal_host_map_changed(&hal);
+    hal_wait_tick(&hal);
+    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_TRACK);
+    ck_assert_uint_eq(g_m.replans, 0);
+    /* a wall across the path (x 6.0-6.05, y 1.0-4.0) */
+    for (int cy = 20; cy < 80; ++cy) amr_map_set(&m, 120, cy, true);
+    hal_host_map_changed(&hal);
+    hal_wait_tick(&hal);
+    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_PLAN);
+    ck_assert_uint_eq(g_m.blocked_replans, 1);
+    ck_assert(!hal_map_updated(&hal)); /* consumed */
+    st = AMR_MISSION_PLAN;
+    for (int k = 0; k < 2000 && (st == AMR_MISSION_TRACK || st == AMR_MISSION_PLAN); ++k) {
+        st = amr_mission_step(&g_m);
+        hal_wait_tick(&hal);
+    }
+    ck_assert_int_eq(st, AMR_MISSION_ARRIVED);
+    ck_assert_uint_eq(g_m.replans, 1);
+    ck_assert_float_le(hypotf(hal.pose.x - 9.0f, hal.pose.y - 2.5f), 0.02f);
+}
+END_TEST
+
+/* Peers through the HAL: a parked robot on the goal makes the mission stop
+ * short of it, never closer than separation + margin; without the fleet
+ * rules it would drive on. */
+START_TEST(mission_stops_short_of_an_occupied_goal)
+{
+    amr_map_t m;
+    empty_map(&m);
+    static hal_ctx_t hal;
+    ck_assert_int_eq(hal_host_init(&hal, 1.0f, 2.5f, 0.0f, 0.25f, 0.2f, 5000), AMR_OK);
+    hal_peer_t p = {7, 6.0f, 2.5f, 0.0f, 0.0f, (int8_t)AMR_MISSION_ARRIVED, 0};
+    ck_assert_int_eq(hal_host_set_peer(&hal, &p), AMR_OK);
+    hal_peer_t got[HAL_MAX_PEERS];
+    ck_assert_uint_eq(hal_peers_get(&hal, got, HAL_MAX_PEERS), 1);
+    ck_assert_int_eq(got[0].id, 7);
+    amr_mission_config_t cfg;
+    amr_mission_config_default(&cfg, &m);
+    cfg.robot_id = 1;
+    ck_assert_int_eq(amr_mission_init(&g_m, &hal, &cfg), AMR_OK);
+    ck_assert_int_eq(amr_mission_set_goal(&g_m, 6.0f, 2.5f), AMR_OK);
+    amr_mission_state_t st = AMR_MISSION_PLAN;
+    float dmin = 1e9f;
+    for (int k = 0; k < 2000 && (st == AMR_MISSION_TRACK || st == AMR_MISSION_PLAN); ++k) {
+        st = amr_mission_step(&g_m);
+        hal_wait_tick(&hal);
+        dmin = fminf(dmin, hypotf(hal.pose.x - 6.0f, hal.pose.y - 2.5f));
+    }
+    ck_assert_int_eq(st, AMR_MISSION_ARRIVED);
+    ck_assert(g_m.arrived_short);
+    ck_assert_float_ge(dmin, cfg.peer_separation + cfg.peer_margin - 0.08f - 1e-4f);
+    ck_assert_float_ge(dmin, 0.30f);
+    ck_assert_float_le(dmin, cfg.peer_separation + cfg.peer_margin + 0.09f);
+    /* a moving peer of higher priority within the yield radius: hold */
+    ck_assert_int_eq(hal_host_init(&hal, 1.0f, 2.5f, 0.0f, 0.25f, 0.2f, 5000), AMR_OK);
+    hal_peer_t q = {0, 2.2f, 2.5f, 0.0f, 0.3f, (int8_t)AMR_MISSION_TRACK, 0};
+    hal_host_set_peer(&hal, &q);
+    ck_assert_int_eq(amr_mission_init(&g_m, &hal, &cfg), AMR_OK);
+    ck_assert_int_eq(amr_mission_set_goal(&g_m, 6.0f, 2.5f), AMR_OK);
+    st = amr_mission_step(&g_m);
+    for (int k = 0; k < 50; ++k) {
+        hal_wait_tick(&hal);
+        st = amr_mission_step(&g_m);
+    }
+    ck_assert_int_eq(st, AMR_MISSION_TRACK);
+    ck_assert_float_le(hal.pose.x, 1.0f + 1e-6f); /* never moved toward it */
+    ck_assert_uint_gt(g_m.peer_holds, 40);
+    /* capacity of the peer table */
+    for (int i = 0; i < HAL_MAX_PEERS; ++i) {
+        hal_peer_t r = {100 + i, 0, 0, 0, 0, 0, 0};
+        ck_assert_int_eq(hal_host_set_peer(&hal, &r), i < HAL_MAX_PEERS - 1 ? AMR_OK : AMR_ERR_CAPACITY);
+    }
+}
+END_TEST
+
+static Suite *fleet_suite(void)
+{
+    Suite *s = suite_create("fleet");
+    TCase *tc = tcase_create("core");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, objective_terms_of_an_l_path);
+    tcase_add_test(tc, objective_clearance_and_turn_back);
+    tcase_add_test(tc, energy_weight_lowers_the_energy_term);
+    tcase_add_test(tc, path_free_after_a_map_update);
+    tcase_add_test(tc, mission_replans_when_the_map_changes);
+    tcase_add_test(tc, mission_stops_short_of_an_occupied_goal);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+AMR_CHECK_MAIN(fleet_suite)

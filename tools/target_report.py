@@ -1,0 +1,210 @@
+#!/usr/bin/env python3
+"""Budget report of the firmware images (docs/target_budget.md, `make target-report`).
+
+Measured, not estimated:
+
+* flash and RAM from the linked images' own symbols (``_flash_used``,
+  ``_sdata`` .. ``_ebss``, the stack region) and arm-none-eabi-size, for the
+  QEMU image and the STM32F4 layout;
+* the largest RAM objects (arm-none-eabi-nm);
+* stack: the deepest use measured by stack painting on the target during
+  each run, beside the largest frames the compiler reports (-fstack-usage);
+* instructions per plan and per control step: SysTick cycles under
+  ``qemu-system-arm -icount shift=0`` (one instruction per nanosecond of
+  emulated time, 40 per cycle of the 25 MHz clock), for Case A with each
+  optimizer (default pipeline and paper mode) and for the 256 x 256
+  budget map.
+
+Exit status: 0 written (whether or not every budget is met: the report
+says), 1 an image is missing or QEMU failed.
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from typing import Sequence
+
+FLASH_BUDGET = 128 * 1024
+RAM_BUDGET = 64 * 1024
+PLAN_BUDGET = 150_000_000
+STEP_BUDGET = 5_000
+ALGOS = ("pso", "cpso", "mcpso", "fa", "hfamcpso")
+
+
+def nm_symbols(nm: str, elf: str) -> dict[str, tuple[int, int, str]]:
+    """name -> (address, size, type) from nm -S."""
+    out = subprocess.run([nm, "-S", elf], capture_output=True, text=True, check=True).stdout
+    syms: dict[str, tuple[int, int, str]] = {}
+    for ln in out.splitlines():
+        parts = ln.split()
+        if len(parts) == 4:
+            syms[parts[3]] = (int(parts[0], 16), int(parts[1], 16), parts[2])
+        elif len(parts) == 3:
+            syms[parts[2]] = (int(parts[0], 16), 0, parts[1])
+    return syms
+
+
+def image_sizes(nm: str, elf: str) -> dict[str, int]:
+    s = nm_symbols(nm, elf)
+    return {"flash": s["_flash_used"][0], "ram": s["_ebss"][0] - s["_sdata"][0],
+            "data": s["_edata"][0] - s["_sdata"][0], "bss": s["_ebss"][0] - s["_sbss"][0],
+            "stack": s["_estack"][0] - s["_sstack"][0]}
+
+
+def top_ram(nm: str, elf: str, n: int = 8) -> list[tuple[str, int]]:
+    s = nm_symbols(nm, elf)
+    ram = [(k, v[1]) for k, v in s.items() if v[2] in "bBdD" and v[1] > 0]
+    return sorted(ram, key=lambda kv: -kv[1])[:n]
+
+
+def stack_frames(build: str, n: int = 8) -> list[tuple[str, int, str]]:
+    rows = []
+    for su in glob.glob(os.path.join(build, "**", "*.su"), recursive=True):
+        with open(su, encoding="utf-8") as f:
+            for ln in f:
+                loc, size, kind = ln.rstrip("\n").split("\t")
+                func = loc.rsplit(":", 1)[-1]
+                src = os.path.basename(loc.split(":", 1)[0])
+                rows.append((f"{func} ({src})", int(size), kind))
+    return sorted(rows, key=lambda r: -r[1])[:n]
+
+
+def qemu_run(qemu: str, elf: str, fw_args: str, timeout: float) -> dict[str, dict[str, str]]:
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [qemu, "-machine", "mps2-an386", "-nographic", "-monitor", "none",
+               "-semihosting-config", "enable=on,target=native", "-icount", "shift=0,sleep=off",
+               "-serial", f"file:{os.path.join(tmp, 'uart.bin')}", "-kernel", elf, "-append", fw_args]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    lines: dict[str, dict[str, str]] = {}
+    # QEMU writes the semihosting console to stderr
+    for ln in (p.stdout + p.stderr).splitlines():
+        parts = ln.split()
+        if parts and parts[0] in ("plan", "run", "insn", "budget"):
+            lines[parts[0]] = dict(t.split("=", 1) for t in parts[1:] if "=" in t)
+    if "budget" not in lines or p.returncode not in (0, 2):
+        raise RuntimeError(f"'{fw_args}': exit {p.returncode}: {p.stdout}{p.stderr}")
+    return lines
+
+
+def fmt(v: float) -> str:
+    return f"{v / 1e6:.1f} M" if v >= 1e6 else f"{v:,.0f}"
+
+
+def mark(ok: bool) -> str:
+    return "yes" if ok else "**no**"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="Flash, RAM, stack and instruction budget of the "
+                                 "firmware images, measured under QEMU.")
+    ap.add_argument("--build", default="build/cortex-m4", help="cortex-m4 build directory")
+    ap.add_argument("--out", default="docs/target_budget.md", help="Markdown report to write")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds per plan measurement (default 3)")
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--nm", default="arm-none-eabi-nm")
+    ap.add_argument("--timeout", type=float, default=600.0)
+    args = ap.parse_args(argv)
+    img_dir = os.path.join(args.build, "hal", "ports", "cortex_m")
+    elf = os.path.join(img_dir, "amr_fw.elf")
+    stm = os.path.join(img_dir, "amr_fw_stm32f4.elf")
+    for e in (elf, stm):
+        if not os.path.isfile(e):
+            print(f"target_report: '{e}' not found (make target)", file=sys.stderr)
+            return 1
+    try:
+        sizes = {"mps2-an386 (QEMU)": image_sizes(args.nm, elf),
+                 "STM32F4 layout": image_sizes(args.nm, stm)}
+        seeds = range(1, args.seeds + 1)
+        plans: list[tuple[str, str, list[int], int]] = []
+        stack_hw = 0
+        for mapname in ("case_a",):
+            for paper in (0, 1):
+                for algo in ALGOS + (("ga",) if not paper else ()):
+                    counts, ok = [], 0
+                    for s in seeds:
+                        r = qemu_run(args.qemu, elf, f"plan map={mapname} algo={algo} seed={s} paper={paper}",
+                                     args.timeout)
+                        counts.append(int(r["plan"]["insn"]))
+                        ok += r["plan"]["success"] == "1"
+                        stack_hw = max(stack_hw, int(r["budget"]["stack_used"]))
+                    plans.append((f"{mapname}", f"{algo}{' (paper mode)' if paper else ''}", counts, ok))
+        counts, ok = [], 0
+        for s in seeds:
+            r = qemu_run(args.qemu, elf, f"plan map=warehouse_256 algo=hfamcpso seed={s}", args.timeout)
+            counts.append(int(r["plan"]["insn"]))
+            ok += r["plan"]["success"] == "1"
+            stack_hw = max(stack_hw, int(r["budget"]["stack_used"]))
+        plans.append(("warehouse_256", "hfamcpso", counts, ok))
+        run = qemu_run(args.qemu, elf, "run map=case_a algo=hfamcpso seed=1", args.timeout)
+        stack_hw = max(stack_hw, int(run["budget"]["stack_used"]))
+    except (RuntimeError, subprocess.SubprocessError, KeyError, OSError) as exc:
+        print(f"target_report: {exc}", file=sys.stderr)
+        return 1
+    ins = run["insn"]
+    q = sizes["mps2-an386 (QEMU)"]
+    hf_paper = next(p for p in plans if p[0] == "case_a" and p[1] == "hfamcpso (paper mode)")
+    hf_default = next(p for p in plans if p[0] == "case_a" and p[1] == "hfamcpso")
+    L = [
+        "# Firmware budget on the Cortex-M4F",
+        "",
+        "Generated by `tools/target_report.py` (`make target-report`): the images of the `cortex-m4`",
+        "preset measured under `qemu-system-arm -machine mps2-an386 -icount shift=0` (one instruction",
+        "per emulated nanosecond; SysTick on the 25 MHz clock, 40 instructions per cycle). Instruction",
+        "counts are repeatable from run to run; at 168 MHz (an STM32F4) with about one instruction",
+        "per cycle, 150 M instructions take about 0.9 s.",
+        "",
+        "## Summary",
+        "",
+        "| budget | limit | measured | met |",
+        "|---|---|---|---|",
+        f"| flash (QEMU image, maps included) | 128 KiB | {q['flash'] / 1024:.1f} KiB | {mark(q['flash'] <= FLASH_BUDGET)} |",
+        f"| RAM, .data + .bss (maps in flash, 256 x 256 linked) | 64 KiB | {q['ram'] / 1024:.1f} KiB | {mark(q['ram'] <= RAM_BUDGET)} |",
+        f"| stack, deepest measured (painted) | {q['stack'] // 1024} KiB region | {stack_hw:,} B | {mark(stack_hw < q['stack'])} |",
+        f"| Case A plan, HFAMCPSO paper mode, median of {len(hf_paper[2])} seeds | 150 M | {fmt(statistics.median(hf_paper[2]))} | {mark(statistics.median(hf_paper[2]) <= PLAN_BUDGET)} |",
+        f"| Case A plan, HFAMCPSO default pipeline, median | 150 M | {fmt(statistics.median(hf_default[2]))} | {mark(statistics.median(hf_default[2]) <= PLAN_BUDGET)} |",
+        f"| control step, mean / max over {ins['control_steps']} steps | 5,000 | {int(ins['control_mean']):,} / {int(ins['control_max']):,} | {mark(int(ins['control_max']) <= STEP_BUDGET)} |",
+        f"| the same with its telemetry framed and written to the UART | - | {int(ins['step_mean']):,} / {int(ins['step_max']):,} | - |",
+        "",
+        "The control step is one `amr_mission_step` while tracking: pose, reference, drift and peer",
+        "checks, the tracker and the inverse dynamic model (Eqs. 23-30), the wheel command, and the",
+        "LCM encoding of its STATE and WHEEL_CMD messages. Framing them (CRC-16) and writing the bytes",
+        "to the UART by polling is counted separately (a board would hand the bytes to DMA).",
+        f"The link itself enforces the flash and RAM budgets (`hal/ports/cortex_m/mps2_an386.ld`).",
+        "",
+        "## Memory",
+        "",
+        "| image | flash | .data | .bss | RAM (.data + .bss) | stack region |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, z in sizes.items():
+        L.append(f"| {name} | {z['flash']:,} B | {z['data']:,} B | {z['bss']:,} B | {z['ram']:,} B | {z['stack']:,} B |")
+    L += ["", "Largest objects in RAM:", "", "| object | bytes |", "|---|---|"]
+    L += [f"| `{k}` | {v:,} |" for k, v in top_ram(args.nm, elf)]
+    L += ["", "Largest stack frames (`-fstack-usage`; the painted high-water mark above is what a",
+          "whole run used, including nesting):", "", "| function | bytes | kind |", "|---|---|---|"]
+    L += [f"| `{f}` | {b:,} | {k} |" for f, b, k in stack_frames(args.build)]
+    L += ["", f"## Instructions per plan (seeds 1..{args.seeds})", "",
+          "| map | algorithm | found a path | median | min | max |", "|---|---|---|---|---|---|"]
+    for m, a, c, ok in plans:
+        L.append(f"| {m} | {a} | {ok}/{len(c)} | {fmt(statistics.median(c))} | {fmt(min(c))} | {fmt(max(c))} |")
+    r = run["run"]
+    L += ["", "## The mission on the board", "",
+          f"Case A, HFAMCPSO seed 1, planned and driven on the emulated board: state `{r['state']}` after",
+          f"{r['ticks']} periods, {r['frames']} telemetry frames ({int(r['uart_bytes']):,} bytes) on the UART, "
+          f"{r['overruns']} overrun periods.",
+          f"The plan inside the mission (clearance + tracking margin) took {fmt(int(ins['plan']))} instructions.",
+          "`ctest --preset cortex-m4 -L target` checks that this run's telemetry equals the host's message",
+          "for message.", ""]
+    with open(args.out, "w", encoding="utf-8") as f:
+        f.write("\n".join(L))
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

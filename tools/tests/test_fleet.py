@@ -1,0 +1,181 @@
+"""Scenario runs of the real amr_sim (issue 8): Case B with two robots at once, in one process
+and as two processes over LCM on loopback; the dynamic scenarios (an obstacle appears, the
+mission replans). Separation and collisions are computed here, independently of amr_sim, from
+the plant's true poses in the LCM logs (AMR<id>/TRUTH) and the exact checker of refpath.py."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import amrmap
+import refpath
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCN = os.path.join(REPO, "maps", "scenarios")
+
+
+def _msgs():  # the generated Python types (PYTHONPATH=build/.../lcmtypes)
+    try:
+        import lcm  # noqa: F401
+        from amr_msgs import state_t
+    except ImportError as e:  # pragma: no cover - environment
+        pytest.skip(f"lcm Python types not importable: {e}")
+    return state_t
+
+
+def truth_tracks(log_path: str) -> dict[int, list[tuple[int, float, float]]]:
+    """Robot id -> [(utime, x, y), ...] from the AMR<id>/TRUTH channels of an LCM log."""
+    import lcm
+    state_t = _msgs()
+    out: dict[int, list[tuple[int, float, float]]] = {}
+    for ev in lcm.EventLog(log_path, "r"):
+        if ev.channel.startswith("AMR") and ev.channel.endswith("/TRUTH"):
+            rid = int(ev.channel[3:].split("/")[0])
+            s = state_t.decode(ev.data)
+            out.setdefault(rid, []).append((s.utime, s.x, s.y))
+    return out
+
+
+def min_separation(tracks: dict[int, list[tuple[int, float, float]]]) -> float:
+    """Smallest distance between two robots at the same time; a robot that has finished
+    (its process ended) stays where it was last seen."""
+    ids = sorted(tracks)
+    assert len(ids) >= 2
+    times = sorted({u for tr in tracks.values() for u, _, _ in tr})
+    pos = {}
+    for i in ids:
+        d = {u: (x, y) for u, x, y in tracks[i]}
+        last = None
+        seq = []
+        for u in times:
+            last = d.get(u, last)
+            seq.append(last)
+        pos[i] = seq
+    best = math.inf
+    for a in range(len(ids)):
+        for b in range(a + 1, len(ids)):
+            for pa, pb in zip(pos[ids[a]], pos[ids[b]]):
+                if pa is not None and pb is not None:
+                    best = min(best, math.hypot(pa[0] - pb[0], pa[1] - pb[1]))
+    return best
+
+
+def run_scenario(amr_sim: str, name: str, tmp_path, extra: list[str] | None = None) -> tuple[dict, str]:
+    log = str(tmp_path / f"{name}.lcm")
+    p = subprocess.run([amr_sim, "run", "--scenario", os.path.join(SCN, name + ".yaml"),
+                        "--log", log] + (extra or []),
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode in (0, 2), p.stderr
+    return json.loads(p.stdout), log
+
+
+def test_case_b_one_process(amr_sim: str, tmp_path) -> None:
+    s, log = run_scenario(amr_sim, "case_b", tmp_path)
+    assert [r["id"] for r in s["robots"]] == [0, 1]
+    for r in s["robots"]:
+        assert r["state"] == "arrived" and r["success"], r
+        assert "replans" in r
+    tracks = truth_tracks(log)
+    sep = min_separation(tracks)
+    assert sep >= 0.30, sep
+    assert abs(sep - s["min_separation"]) < 1e-5
+    # one of the two reached the shared goal; the other stopped short of it, apart
+    errs = sorted(r["final_error"] for r in s["robots"])
+    assert errs[0] <= 0.02 and errs[1] >= 0.30
+    assert s["success"] is True
+
+
+def test_case_b_two_processes_over_lcm(amr_sim: str, tmp_path) -> None:
+    url = f"udpm://239.255.76.67:{random.randint(7700, 7999)}?ttl=0"
+    scn = os.path.join(SCN, "case_b.yaml")
+    procs = []
+    for rid in (0, 1):
+        procs.append(subprocess.Popen(
+            [amr_sim, "run", "--scenario", scn, "--robot", str(rid), "--lcm-url", url,
+             "--log", str(tmp_path / f"r{rid}.lcm")],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True))
+    outs = [p.communicate(timeout=300) for p in procs]
+    for p, (out, err) in zip(procs, outs):
+        assert p.returncode == 0, (out, err)
+    summaries = [json.loads(o) for o, _ in outs]
+    for rid, s in enumerate(summaries):
+        assert s["process_robot"] == rid and len(s["robots"]) == 1
+        assert s["robots"][0]["state"] == "arrived"
+        assert s["peer_timeouts"] == 0
+    tracks: dict[int, list] = {}
+    for rid in (0, 1):
+        tracks.update({k: v for k, v in truth_tracks(str(tmp_path / f"r{rid}.lcm")).items() if k == rid})
+    assert set(tracks) == {0, 1}
+    assert min_separation(tracks) >= 0.30
+    # lock-step on the simulated time: the same motions as in one process
+    one, _ = run_scenario(amr_sim, "case_b", tmp_path)
+    for rid in (0, 1):
+        assert summaries[rid]["robots"][0]["final_pose"] == one["robots"][rid]["final_pose"]
+
+
+def map_at(base: np.ndarray, res: float, origin, events: list[dict], t: float) -> np.ndarray:
+    """The grid after the events due at time t: a rectangle's cells are those whose square
+    overlaps its interior."""
+    g = base.copy()
+    for e in events:
+        if e["t"] <= t + 1e-4:
+            x0, y0, x1, y1 = e["rect"]
+            c0 = math.floor((x0 - origin[0]) / res)
+            c1 = math.ceil((x1 - origin[0]) / res)
+            r0 = math.floor((y0 - origin[1]) / res)
+            r1 = math.ceil((y1 - origin[1]) / res)
+            g[max(r0, 0):max(r1, 0), max(c0, 0):max(c1, 0)] = e["action"] == "appear"
+    return g
+
+
+@pytest.mark.parametrize("name", ["dynamic_door", "dynamic_box"])
+def test_dynamic_scenario_replans_and_arrives_clear(amr_sim: str, tmp_path, name: str) -> None:
+    yaml = pytest.importorskip("yaml")
+    with open(os.path.join(SCN, name + ".yaml")) as fh:
+        scn = yaml.safe_load(fh)
+    gm = amrmap.load_map(os.path.normpath(os.path.join(SCN, scn["map"])))
+    s, log = run_scenario(amr_sim, name, tmp_path)
+    r = s["robots"][0]
+    assert r["state"] == "arrived" and r["final_error"] <= 0.02
+    assert r["replans"] >= 1 and r["blocked_replans"] >= 1
+    track = truth_tracks(log)[0]
+    ts = 0.2
+    pts = [(0, scn["robots"][0]["start"][0], scn["robots"][0]["start"][1])] + track
+    c = float(scn["clearance"])
+    worst = 0.0
+    for (u0, x0, y0), (u1, x1, y1) in zip(pts, pts[1:]):
+        # the motion that ends at u1 happened during [u1 - Ts, u1], on the map of that period
+        g = map_at(gm.occ, gm.resolution, gm.origin, scn["events"], u1 * 1e-6 - ts)
+        ok, viol = refpath.check_path(g, gm.resolution, gm.origin, c, [[x0, y0], [x1, y1]])
+        worst = max(worst, viol)
+    assert worst <= 1e-5, worst
+    # and the first path really was blocked: it crosses the obstacle of the first event
+    first = map_at(gm.occ, gm.resolution, gm.origin, scn["events"][:1], 1e9)
+    p0 = subprocess.run([amr_sim, "plan", "--map", os.path.normpath(os.path.join(SCN, scn["map"])),
+                         "--start", "{},{}".format(*scn["robots"][0]["start"]),
+                         "--goal", "{},{}".format(*scn["robots"][0]["goal"]),
+                         "--clearance", str(c + 0.03)], capture_output=True, text=True, timeout=60)
+    ok, _ = refpath.check_path(first, gm.resolution, gm.origin, c, json.loads(p0.stdout)["waypoints"])
+    assert not ok
+
+
+def test_scenario_bad_inputs(amr_sim: str, tmp_path) -> None:
+    scn = os.path.join(SCN, "case_b.yaml")
+    for args, needle in [(["--robot", "5", "--lcm-url", "udpm://239.255.76.67:7799?ttl=0"], "no robot with id 5"),
+                         (["--robot", "0"], "--lcm-url"),
+                         (["--cost", "speed=1"], "unknown term 'speed'"),
+                         (["--cost", "energy=-1"], "negative"),
+                         (["--cost", "length=0"], "no positive weight")]:
+        p = subprocess.run([amr_sim, "run", "--scenario", scn] + args, capture_output=True,
+                           text=True, timeout=60)
+        assert p.returncode == 1 and needle in p.stderr and p.stderr.count("\n") == 1, (args, p.stderr)
+    p = subprocess.run([amr_sim, "run", "--scenario", str(tmp_path / "none.yaml")],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1 and p.stderr.count("\n") == 1

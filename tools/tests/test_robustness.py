@@ -1,0 +1,44 @@
+"""tools/robustness.py: the table and its explanations; a short real run of each fault case."""
+from __future__ import annotations
+
+import pytest
+
+import robustness
+
+
+def test_every_row_that_fails_is_explained_or_flagged() -> None:
+    ok = robustness.Row(fault="none", runs=2, arrived=2)
+    bad = robustness.Row(fault="drop 0.2 + delay 1", runs=2, arrived=2, collisions_sim=1,
+                         collisions_ref=1)
+    new = robustness.Row(fault="something new", runs=2, arrived=1,
+                         failures=["seed 2: fault, final error 1.000 m"])
+    text = robustness.markdown([ok], [bad, new], 2, 0.1, "cmd")
+    assert "| none | 2 | 2 |" in text
+    assert robustness.WHY["drop 0.2 + delay 1"] in text
+    # a failing row nobody explained is called a regression, never hidden
+    assert "**something new** (1/2 arrived, 0 colliding): not explained: a regression" in text
+    assert "seed 2: fault" in text
+
+
+def test_cases_name_known_options() -> None:
+    names = [c[0] for c in robustness.FAULTS + robustness.MORE]
+    assert len(names) == len(set(names))
+    for _, specs, extra in robustness.FAULTS + robustness.MORE:
+        for s in specs:
+            assert s.split("=")[0] in {"slip", "noise", "drop", "delay", "saturate"}
+        assert all(not e.startswith("--") or e in {"--actuation-delay", "--pose-filter"}
+                   for e in extra)
+
+
+@pytest.mark.parametrize("case", [c for c in robustness.FAULTS], ids=lambda c: c[0])
+def test_each_fault_alone_arrives_clear_one_seed(amr_sim: str, case: robustness.Case,
+                                                 tmp_path) -> None:
+    rows = robustness.evaluate(amr_sim, 1, 0.10, [case])
+    r = rows[0]
+    assert (r.arrived, r.collisions_sim, r.collisions_ref) == (1, 0, 0), r
+
+
+def test_uncompensated_delay_is_the_failure_it_was(amr_sim: str) -> None:
+    case = next(c for c in robustness.MORE if c[0] == "delay 1, not compensated")
+    r = robustness.evaluate(amr_sim, 1, 0.10, [case])[0]
+    assert r.arrived == 0 and r.actuation_delay == 0

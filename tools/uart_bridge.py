@@ -1,0 +1,202 @@
+#!/usr/bin/env python3
+"""Bridge the firmware's UART telemetry into LCM: an LCM log and/or live.
+
+The firmware (hal/ports/cortex_m) frames every LCM-encoded message it sends
+(firmware/include/amr/frame.h): sync 0xA5 0x5A, version 1, channel length,
+payload length (LE16), utime (LE64, the target's clock in microseconds),
+channel (printable ASCII), payload, CRC-16/CCITT-FALSE (LE) of everything
+after the sync.
+This tool reads such a byte stream -- a file QEMU wrote with
+``-serial file:FILE``, a pipe (``-serial stdio`` | this tool), or a serial
+device -- decodes it with the same rule as the C decoder (a frame is taken
+where a complete frame with a good checksum starts, otherwise one byte is
+skipped), and
+
+* ``--log OUT.lcm`` writes every frame as an LCM log event (the frame's
+  utime as the event time), readable by lcm-logplayer, amr_plot.py,
+  amr_log2csv.py and amr_monitor.py like a log of ``amr_sim run``;
+* ``--lcm-url URL`` republishes every frame live on LCM.
+
+It prints a one-line JSON summary (frames, bytes skipped, checksum errors,
+frames per channel) on stdout. Exit status: 0 done, 1 bad input (cannot
+open a file, bad option), 2 the stream held no frame at all.
+
+Examples::
+
+    qemu-system-arm ... -serial file:uart.bin
+    tools/uart_bridge.py uart.bin --log target.lcm
+    qemu-system-arm ... -serial stdio | tools/uart_bridge.py - --lcm-url udpm://239.255.76.67:7667?ttl=0
+"""
+from __future__ import annotations
+
+import argparse
+import binascii
+import json
+import struct
+import sys
+from collections import Counter
+from dataclasses import dataclass
+from typing import BinaryIO, Callable, Iterator, Sequence
+
+SYNC = b"\xa5\x5a"
+VERSION = 1
+HEADER = 14
+TRAILER = 2
+MAX_CHANNEL = 32     # AMR_FRAME_MAX_CHANNEL
+MAX_PAYLOAD = 1024   # AMR_FRAME_MAX_PAYLOAD
+
+
+@dataclass
+class Frame:
+    """One decoded frame."""
+
+    utime: int
+    channel: str
+    payload: bytes
+
+
+def crc16(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF), as amr_crc16."""
+    return binascii.crc_hqx(data, 0xFFFF)
+
+
+def encode(utime: int, channel: str, payload: bytes) -> bytes:
+    """One frame (the firmware's amr_frame_encode)."""
+    ch = channel.encode("ascii")
+    if not 1 <= len(ch) <= MAX_CHANNEL or len(payload) > MAX_PAYLOAD:
+        raise ValueError("channel or payload too long for a frame")
+    if any(not 0x21 <= c <= 0x7E for c in ch):
+        raise ValueError(f"channel {channel!r}: printable ASCII without spaces only")
+    body = struct.pack("<BBHq", VERSION, len(ch), len(payload), utime) + ch + payload
+    return SYNC + body + struct.pack("<H", crc16(body))
+
+
+class Decoder:
+    """Streaming frame decoder with the C decoder's resynchronisation rule."""
+
+    def __init__(self) -> None:
+        self.buf = bytearray()
+        self.frames = 0
+        self.skipped = 0
+        self.crc_errors = 0
+
+    def _candidate_bad(self) -> bool:
+        b = self.buf
+        n = len(b)
+        return (b[0] != SYNC[0] or (n >= 2 and b[1] != SYNC[1]) or (n >= 3 and b[2] != VERSION)
+                or (n >= 4 and not 1 <= b[3] <= MAX_CHANNEL)
+                or (n >= 6 and (b[4] | (b[5] << 8)) > MAX_PAYLOAD))
+
+    def feed(self, data: bytes) -> Iterator[Frame]:
+        """Feed bytes; yields every frame completed by them, in order."""
+        for byte in data:
+            self.buf.append(byte)
+            yield from self._process()
+
+    def flush(self) -> Iterator[Frame]:
+        """The stream has ended: skip the incomplete candidate, deliver what follows it."""
+        while self.buf:
+            self.skipped += 1
+            del self.buf[0]
+            yield from self._process()
+
+    def _process(self) -> Iterator[Frame]:
+        while self.buf:
+            if self._candidate_bad():
+                self.skipped += 1
+                del self.buf[0]
+                continue
+            if len(self.buf) < HEADER:
+                return
+            cl = self.buf[3]
+            pl = self.buf[4] | (self.buf[5] << 8)
+            total = HEADER + cl + pl + TRAILER
+            if len(self.buf) < total:
+                return
+            if any(not 0x21 <= c <= 0x7E for c in self.buf[HEADER:HEADER + cl]):
+                self.skipped += 1
+                del self.buf[0]
+                continue
+            body = bytes(self.buf[2:total - 2])
+            if struct.unpack_from("<H", self.buf, total - 2)[0] != crc16(body):
+                self.crc_errors += 1
+                self.skipped += 1
+                del self.buf[0]
+                continue
+            utime = struct.unpack_from("<q", self.buf, 6)[0]
+            channel = bytes(self.buf[HEADER:HEADER + cl]).decode("latin-1")
+            payload = bytes(self.buf[HEADER + cl:HEADER + cl + pl])
+            del self.buf[:total]
+            self.frames += 1
+            yield Frame(utime, channel, payload)
+
+
+def bridge(stream: BinaryIO, sinks: Sequence[Callable[[Frame], None]], chunk: int = 4096) -> dict:
+    """Decode a whole stream into the sinks; returns the summary."""
+    channels: Counter[str] = Counter()
+    dec = Decoder()
+    read = stream.read1 if hasattr(stream, "read1") else stream.read
+    while True:
+        data = read(chunk)
+        if not data:
+            break
+        for frame in dec.feed(data):
+            channels[frame.channel] += 1
+            for sink in sinks:
+                sink(frame)
+    for frame in dec.flush():
+        channels[frame.channel] += 1
+        for sink in sinks:
+            sink(frame)
+    return {"frames": dec.frames, "bytes_skipped": dec.skipped,
+            "crc_errors": dec.crc_errors, "channels": dict(sorted(channels.items()))}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="Decode the firmware's framed UART telemetry into an "
+                                 "LCM log and/or republish it on LCM.")
+    ap.add_argument("input", help="byte stream: a file, a serial device, or '-' for stdin")
+    ap.add_argument("--log", metavar="OUT.lcm", help="write an LCM log file")
+    ap.add_argument("--lcm-url", metavar="URL", help="republish live on LCM at URL")
+    args = ap.parse_args(argv)
+    sinks: list[Callable[[Frame], None]] = []
+    closers: list[Callable[[], None]] = []
+    if args.log or args.lcm_url:
+        try:
+            import lcm  # the official bindings (tools/requirements.txt)
+        except ImportError as exc:
+            print(f"uart_bridge: the lcm Python package is missing ({exc})", file=sys.stderr)
+            return 1
+        if args.log:
+            try:
+                log = lcm.EventLog(args.log, "w", overwrite=True)
+            except (OSError, IOError) as exc:
+                print(f"uart_bridge: --log: cannot write '{args.log}': {exc}", file=sys.stderr)
+                return 1
+            sinks.append(lambda f: log.write_event(f.utime, f.channel, f.payload))
+            closers.append(log.close)
+        if args.lcm_url:
+            try:
+                lc = lcm.LCM(args.lcm_url)
+            except (RuntimeError, OSError) as exc:
+                print(f"uart_bridge: --lcm-url: '{args.lcm_url}': {exc}", file=sys.stderr)
+                return 1
+            sinks.append(lambda f: lc.publish(f.channel, f.payload))
+    try:
+        stream = sys.stdin.buffer if args.input == "-" else open(args.input, "rb")
+    except OSError as exc:
+        print(f"uart_bridge: cannot open '{args.input}': {exc.strerror}", file=sys.stderr)
+        return 1
+    try:
+        summary = bridge(stream, sinks)
+    finally:
+        if stream is not sys.stdin.buffer:
+            stream.close()
+        for close in closers:
+            close()
+    print(json.dumps(summary))
+    return 0 if summary["frames"] > 0 else 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
