@@ -20,6 +20,8 @@
 
 static const char k_run_help[] =
     "usage: amr_sim run --map FILE --start X,Y --goal X,Y [options]\n"
+    "       amr_sim run --scenario FILE [options]   (robots, timed obstacles, --cost;\n"
+    "                                                see: amr_sim run --scenario FILE --help)\n"
     "\n"
     "Plans with the firmware's mission, builds the smooth timed reference and\n"
     "drives it on the kinematic plant (Eqs. 3-5) at Ts = 0.2 s in simulated\n"
@@ -33,7 +35,8 @@ static const char k_run_help[] =
     "  --heading TH      initial heading, rad (default: aligned with the path)\n"
     "  --tracker-gain G  fraction of the pose error corrected per period, (0, 1];\n"
     "                    default 1 (deadbeat, exact on the noise-free plant);\n"
-    "                    lower it under pose noise or command delay\n"
+    "                    lower it under pose noise (command delay is compensated:\n"
+    "                    --fault delay=N sets the firmware's actuation delay)\n"
     "  --log FILE.lcm    write every message into an LCM log file\n"
     "  --lcm-url URL     publish live (default " AMR_LCM_DEFAULT_URL ",\n"
     "                    best effort; 'none' to switch it off)\n"
