@@ -31,9 +31,11 @@ SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 all: build
 
-# apt packages: install only what is missing.
-.deps/apt.stamp: Makefile
-	@missing=""; for p in $(APT_PACKAGES); do \
+# $(call apt_install,PACKAGES) in a stamp's recipe: installs those of the
+# Debian PACKAGES that are missing (apt-get, via sudo when not root), then
+# touches the stamp; quick when all are there.
+define apt_install
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -42,6 +44,11 @@ all: build
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
 	@mkdir -p .deps && touch $@
+endef
+
+# apt packages: install only what is missing.
+.deps/apt.stamp: Makefile
+	$(call apt_install,$(APT_PACKAGES))
 
 deps: .deps/apt.stamp
 
@@ -79,15 +86,7 @@ FUZZ_TARGETS      := map_yaml movingai_map movingai_scen scenario uart_frame
 FUZZ_WORK         := build/fuzz/tests/fuzz/work
 
 .deps/fuzz-apt.stamp: Makefile
-	@missing=""; for p in $(FUZZ_APT_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "apt: installing$$missing"; \
-	  $(SUDO) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
-	fi
-	@mkdir -p .deps && touch $@
+	$(call apt_install,$(FUZZ_APT_PACKAGES))
 
 fuzz-build: configure .deps/fuzz-apt.stamp
 	@test -f build/fuzz/build.ninja || cmake --preset fuzz >/dev/null
@@ -114,15 +113,7 @@ TARGET_APT_PACKAGES := gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 TARGET_BUILD        := build/cortex-m4
 
 .deps/target-apt.stamp: Makefile
-	@missing=""; for p in $(TARGET_APT_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "apt: installing$$missing"; \
-	  $(SUDO) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
-	fi
-	@mkdir -p .deps && touch $@
+	$(call apt_install,$(TARGET_APT_PACKAGES))
 
 target: configure .deps/target-apt.stamp
 	@test -f $(TARGET_BUILD)/build.ninja || cmake --preset cortex-m4 >/dev/null
@@ -170,15 +161,7 @@ results: build
 BENCH_APT_PACKAGES := valgrind
 
 .deps/bench-apt.stamp: Makefile
-	@missing=""; for p in $(BENCH_APT_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "apt: installing$$missing"; \
-	  $(SUDO) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
-	fi
-	@mkdir -p .deps && touch $@
+	$(call apt_install,$(BENCH_APT_PACKAGES))
 
 bench: build .deps/bench-apt.stamp
 	$(PY) tools/bench_core.py --amr-sim $(AMR_SIM) --work out/bench_core --out docs/performance_core.md
@@ -195,15 +178,7 @@ PEERS_PY           := $(PEERS_VENV)/bin/python
 PEERS_BUILD        := build/bench-peers
 
 .deps/peers-apt.stamp: Makefile
-	@missing=""; for p in $(PEERS_APT_PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "apt: installing$$missing"; \
-	  $(SUDO) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
-	fi
-	@mkdir -p .deps && touch $@
+	$(call apt_install,$(PEERS_APT_PACKAGES))
 
 $(PEERS_VENV)/.stamp: tools/requirements-peers.txt .deps/apt.stamp
 	@test -x $(PEERS_PY) || python3 -m venv $(PEERS_VENV)
