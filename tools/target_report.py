@@ -140,8 +140,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             ok += r["plan"]["success"] == "1"
             stack_hw = max(stack_hw, int(r["budget"]["stack_used"]))
         plans.append(("warehouse_256", "hfamcpso", counts, ok))
-        run = qemu_run(args.qemu, elf, "run map=case_a algo=hfamcpso seed=1", args.timeout)
-        stack_hw = max(stack_hw, int(run["budget"]["stack_used"]))
+        runs = {m: qemu_run(args.qemu, elf, f"run map={m} algo=hfamcpso seed=1", args.timeout)
+                for m in ("case_a", "warehouse_256")}
+        run = runs["case_a"]
+        stack_hw = max([stack_hw] + [int(r["budget"]["stack_used"]) for r in runs.values()])
     except (RuntimeError, subprocess.SubprocessError, KeyError, OSError) as exc:
         print(f"target_report: {exc}", file=sys.stderr)
         return 1
@@ -167,7 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"| stack, deepest measured (painted) | {q['stack'] // 1024} KiB region | {stack_hw:,} B | {mark(stack_hw < q['stack'])} |",
         f"| Case A plan, HFAMCPSO paper mode, median of {len(hf_paper[2])} seeds | 150 M | {fmt(statistics.median(hf_paper[2]))} | {mark(statistics.median(hf_paper[2]) <= PLAN_BUDGET)} |",
         f"| Case A plan, HFAMCPSO default pipeline, median | 150 M | {fmt(statistics.median(hf_default[2]))} | {mark(statistics.median(hf_default[2]) <= PLAN_BUDGET)} |",
-        f"| control step, mean / max over {ins['control_steps']} steps | 5,000 | {int(ins['control_mean']):,} / {int(ins['control_max']):,} | {mark(int(ins['control_max']) <= STEP_BUDGET)} |",
+        f"| control step on Case A, mean / max over {ins['control_steps']} steps | 5,000 | {int(ins['control_mean']):,} / {int(ins['control_max']):,} | {mark(int(ins['control_max']) <= STEP_BUDGET)} |",
         f"| the same with its telemetry framed and written to the UART | - | {int(ins['step_mean']):,} / {int(ins['step_max']):,} | - |",
         "",
         "The control step is one `amr_mission_step` while tracking: pose, reference, drift and peer",
@@ -192,6 +194,14 @@ def main(argv: Sequence[str] | None = None) -> int:
           "| map | algorithm | found a path | median | min | max |", "|---|---|---|---|---|---|"]
     for m, a, c, ok in plans:
         L.append(f"| {m} | {a} | {ok}/{len(c)} | {fmt(statistics.median(c))} | {fmt(min(c))} | {fmt(max(c))} |")
+    L += ["", "## Control step per map (the mission, HFAMCPSO seed 1)", "",
+          "| map | state | periods | plan in the mission | control step mean / max | with telemetry mean / max |",
+          "|---|---|---|---|---|---|"]
+    for m, rr in runs.items():
+        i = rr["insn"]
+        L.append(f"| {m} | {rr['run']['state']} | {rr['run']['ticks']} | {fmt(int(i['plan']))} | "
+                 f"{int(i['control_mean']):,} / {int(i['control_max']):,} | "
+                 f"{int(i['step_mean']):,} / {int(i['step_max']):,} |")
     r = run["run"]
     L += ["", "## The mission on the board", "",
           f"Case A, HFAMCPSO seed 1, planned and driven on the emulated board: state `{r['state']}` after",
