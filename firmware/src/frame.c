@@ -51,10 +51,10 @@ static bool channel_ok(const uint8_t *c, uint32_t n)
     return true;
 }
 
-int32_t amr_frame_encode(uint8_t *out, size_t cap, int64_t utime, const char *channel,
-                         const uint8_t *payload, size_t len)
+int32_t amr_frame_header(uint8_t hdr[AMR_FRAME_HEADER], int64_t utime, const char *channel,
+                         size_t len)
 {
-    if (out == NULL || channel == NULL || (payload == NULL && len > 0u)) {
+    if (hdr == NULL || channel == NULL) {
         return AMR_ERR_ARG;
     }
     size_t cl = 0;
@@ -67,25 +67,40 @@ int32_t amr_frame_encode(uint8_t *out, size_t cap, int64_t utime, const char *ch
     if (cl > AMR_FRAME_MAX_CHANNEL || len > AMR_FRAME_MAX_PAYLOAD) {
         return AMR_ERR_CAPACITY;
     }
-    size_t total = AMR_FRAME_HEADER + cl + len + AMR_FRAME_TRAILER;
+    uint64_t ut = (uint64_t)utime;
+    hdr[0] = AMR_FRAME_SYNC0;
+    hdr[1] = AMR_FRAME_SYNC1;
+    hdr[2] = AMR_FRAME_VERSION;
+    hdr[3] = (uint8_t)cl;
+    hdr[4] = (uint8_t)(len & 0xFFu);
+    hdr[5] = (uint8_t)(len >> 8);
+    for (int i = 0; i < 8; ++i) {
+        hdr[6 + i] = (uint8_t)(ut >> (8 * i));
+    }
+    return (int32_t)cl;
+}
+
+int32_t amr_frame_encode(uint8_t *out, size_t cap, int64_t utime, const char *channel,
+                         const uint8_t *payload, size_t len)
+{
+    if (out == NULL || (payload == NULL && len > 0u)) {
+        return AMR_ERR_ARG;
+    }
+    uint8_t hdr[AMR_FRAME_HEADER];
+    int32_t cl = amr_frame_header(hdr, utime, channel, len);
+    if (cl < 0) {
+        return cl;
+    }
+    size_t total = AMR_FRAME_HEADER + (size_t)cl + len + AMR_FRAME_TRAILER;
     if (cap < total) {
         return AMR_ERR_CAPACITY;
     }
-    uint64_t ut = (uint64_t)utime;
-    out[0] = AMR_FRAME_SYNC0;
-    out[1] = AMR_FRAME_SYNC1;
-    out[2] = AMR_FRAME_VERSION;
-    out[3] = (uint8_t)cl;
-    out[4] = (uint8_t)(len & 0xFFu);
-    out[5] = (uint8_t)(len >> 8);
-    for (int i = 0; i < 8; ++i) {
-        out[6 + i] = (uint8_t)(ut >> (8 * i));
-    }
-    memcpy(out + AMR_FRAME_HEADER, channel, cl);
+    memcpy(out, hdr, AMR_FRAME_HEADER);
+    memcpy(out + AMR_FRAME_HEADER, channel, (size_t)cl);
     if (len > 0u) {
         memcpy(out + AMR_FRAME_HEADER + cl, payload, len);
     }
-    uint16_t crc = amr_crc16(0xFFFFu, out + 2, AMR_FRAME_HEADER - 2u + cl + len);
+    uint16_t crc = amr_crc16(0xFFFFu, out + 2, AMR_FRAME_HEADER - 2u + (size_t)cl + len);
     out[total - 2u] = (uint8_t)(crc & 0xFFu);
     out[total - 1u] = (uint8_t)(crc >> 8);
     return (int32_t)total;

@@ -49,6 +49,13 @@ uint16_t amr_crc16(uint16_t crc, const uint8_t *data, size_t n);
 int32_t amr_frame_encode(uint8_t *out, size_t cap, int64_t utime, const char *channel,
                          const uint8_t *payload, size_t len);
 
+/* The 14 header bytes of a frame (for a sender that streams the channel,
+ * the payload and then the CRC without a frame buffer; the CRC covers
+ * header bytes 2..13, the channel and the payload). Returns the channel's
+ * length (> 0), or AMR_ERR_ARG / AMR_ERR_CAPACITY as amr_frame_encode. */
+int32_t amr_frame_header(uint8_t hdr[AMR_FRAME_HEADER], int64_t utime, const char *channel,
+                         size_t len);
+
 /* A decoded frame; the pointers point into the decoder and are valid
  * during the callback only. */
 typedef struct {

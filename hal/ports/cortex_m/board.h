@@ -8,6 +8,7 @@
 #define BOARD_NAME "mps2-an386"
 /* The processor clock, which also drives SysTick (CLKSOURCE = 1). */
 #define BOARD_CPU_HZ 25000000u
+#define BOARD_CPU_MHZ (BOARD_CPU_HZ / 1000000u)
 
 #define REG32(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
 

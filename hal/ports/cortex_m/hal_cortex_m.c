@@ -41,6 +41,10 @@ amr_err_t hal_cm_init(hal_ctx_t *ctx, float x, float y, float theta, float L, fl
     if (!(cycles >= 1000.0f && cycles <= 16777216.0f)) {
         return AMR_ERR_RANGE; /* SysTick's reload is 24 bits */
     }
+    uint32_t whole_us = (uint32_t)(cycles + 0.5f) / BOARD_CPU_MHZ;
+    if (whole_us * BOARD_CPU_MHZ != (uint32_t)(cycles + 0.5f)) {
+        return AMR_ERR_RANGE; /* Ts must be a whole number of microseconds */
+    }
     memset(ctx, 0, sizeof *ctx);
     ctx->pose.x = x;
     ctx->pose.y = y;
@@ -69,21 +73,32 @@ void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta)
     ctx->pose.theta = amr_wrap_pi(theta);
 }
 
-uint64_t hal_cm_cycles(const hal_ctx_t *ctx)
+/* The period count and the cycles into the period, read consistently: a
+ * wrap between the two reads shows as a changed count and is read again. */
+static void systick_read(uint32_t *periods, uint32_t *into)
 {
     uint32_t p, v;
     do {
         p = g_systick_periods;
         v = SYST_CVR;
     } while (p != g_systick_periods);
-    /* a wrap between the two reads of the loop is caught by the re-read;
-     * one just before reading CVR shows as a pending count: accept it */
-    return (uint64_t)p * ctx->period_cycles + (uint64_t)(ctx->period_cycles - 1u - v);
+    *periods = p;
+    *into = SYST_RVR - v;
+}
+
+uint64_t hal_cm_cycles(const hal_ctx_t *ctx)
+{
+    uint32_t p, into;
+    systick_read(&p, &into);
+    return (uint64_t)p * ctx->period_cycles + into;
 }
 
 uint64_t hal_time_us(hal_ctx_t *ctx)
 {
-    return hal_cm_cycles(ctx) / (BOARD_CPU_HZ / 1000000u);
+    /* in 32-bit parts: no 64-bit division in the control step */
+    uint32_t p, into;
+    systick_read(&p, &into);
+    return (uint64_t)p * (ctx->period_cycles / BOARD_CPU_MHZ) + into / BOARD_CPU_MHZ;
 }
 
 float hal_period_s(hal_ctx_t *ctx)
@@ -160,15 +175,23 @@ amr_err_t hal_telemetry_send(hal_ctx_t *ctx, const char *channel, const uint8_t 
                              uint32_t len)
 {
     uint64_t c0 = hal_cm_cycles(ctx);
-    int32_t n = amr_frame_encode(ctx->frame, sizeof ctx->frame, (int64_t)(c0 / (BOARD_CPU_HZ / 1000000u)),
-                                 channel, data, len);
-    if (n < 0) {
+    uint8_t hdr[AMR_FRAME_HEADER];
+    int32_t cl = amr_frame_header(hdr, (int64_t)hal_time_us(ctx), channel, len);
+    if (cl < 0 || (data == NULL && len > 0u)) {
         ctx->frame_errors++;
-        return (amr_err_t)n;
+        return cl < 0 ? (amr_err_t)cl : AMR_ERR_ARG;
     }
-    hal_cm_uart_write(ctx->frame, (uint32_t)n);
+    /* header, channel, payload, CRC: the same bytes as amr_frame_encode */
+    uint16_t crc = amr_crc16(0xFFFFu, hdr + 2, AMR_FRAME_HEADER - 2u);
+    crc = amr_crc16(crc, (const uint8_t *)channel, (size_t)cl);
+    crc = amr_crc16(crc, data, len);
+    const uint8_t trailer[AMR_FRAME_TRAILER] = {(uint8_t)(crc & 0xFFu), (uint8_t)(crc >> 8)};
+    hal_cm_uart_write(hdr, AMR_FRAME_HEADER);
+    hal_cm_uart_write((const uint8_t *)channel, (uint32_t)cl);
+    hal_cm_uart_write(data, len);
+    hal_cm_uart_write(trailer, AMR_FRAME_TRAILER);
     ctx->frames_sent++;
-    ctx->bytes_sent += (uint32_t)n;
+    ctx->bytes_sent += AMR_FRAME_HEADER + (uint32_t)cl + len + AMR_FRAME_TRAILER;
     ctx->send_cycles += hal_cm_cycles(ctx) - c0;
     return AMR_OK;
 }

@@ -34,8 +34,7 @@ struct hal_ctx {
     uint32_t ticks;           /* periods the plant has run */
     uint32_t max_ticks;       /* hal_wait_tick refuses beyond this */
     uint32_t overruns;        /* periods the firmware missed (plant caught up) */
-    /* telemetry */
-    uint8_t frame[AMR_FRAME_MAX_BYTES];
+    /* telemetry (each frame streamed to the UART as it is made: no buffer) */
     uint32_t frames_sent;
     uint32_t bytes_sent;
     uint32_t frame_errors;    /* messages that did not fit a frame */
