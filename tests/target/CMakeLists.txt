@@ -24,7 +24,7 @@ endforeach()
 amr_target_test(target_plan_case_a_ga plan algo=ga seed=2)
 amr_target_test(target_plan_warehouse_256 plan map=warehouse_256 algo=hfamcpso seed=1)
 amr_target_test(target_run_case_a run algo=hfamcpso seed=1)
-amr_target_test(target_run_warehouse_256 run map=warehouse_256 algo=hfamcpso seed=1)
+amr_target_test(target_run_warehouse_256 run map=warehouse_256 algo=hfamcpso seed=1 --pipe)
 amr_target_test(target_bad_command_lines errors)
 amr_target_test(target_no_heap noheap)
 add_test(NAME target_no_heap_stm32f4 COMMAND ${_check} noheap --elf $<TARGET_FILE:amr_fw_stm32f4>

@@ -39,13 +39,18 @@ def f32_bits(v: float) -> int:
     return struct.unpack("<I", struct.pack("<f", v))[0]
 
 
+def qemu_cmd(args: argparse.Namespace, fw_args: str, serial: str) -> list[str]:
+    """The QEMU command line; serial is 'file:PATH' or 'stdio'."""
+    return [args.qemu, "-machine", "mps2-an386", "-nographic", "-monitor", "none",
+            "-semihosting-config", "enable=on,target=native",
+            "-icount", "shift=0,sleep=off", "-serial", serial,
+            "-kernel", args.elf, "-append", fw_args]
+
+
 def qemu(args: argparse.Namespace, fw_args: str, uart: str) -> tuple[int, str]:
-    """Runs the ELF under QEMU; returns (exit status, semihosting output)."""
-    cmd = [args.qemu, "-machine", "mps2-an386", "-nographic", "-monitor", "none",
-           "-semihosting-config", "enable=on,target=native",
-           "-icount", "shift=0,sleep=off", "-serial", f"file:{uart}",
-           "-kernel", args.elf, "-append", fw_args]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=args.timeout)
+    """Runs the ELF under QEMU, the UART into a file; returns (exit status, console)."""
+    p = subprocess.run(qemu_cmd(args, fw_args, f"file:{uart}"), capture_output=True, text=True,
+                       timeout=args.timeout)
     return p.returncode, p.stdout + p.stderr
 
 
@@ -143,17 +148,31 @@ def load_messages(path: str, lcmtypes: str | None) -> list[tuple[str, bytes]]:
 def check_run(args: argparse.Namespace, fw: str) -> int:
     kv = dict(t.split("=", 1) for t in fw.split() if "=" in t)
     mapname = kv.get("map", "case_a")
+    bridge_cmd = [sys.executable, os.path.join(REPO, "tools", "uart_bridge.py")]
     with tempfile.TemporaryDirectory() as tmp:
         uart = os.path.join(tmp, "uart.bin")
-        rc_t, out = qemu(args, "run " + fw, uart)
+        tlog = os.path.join(tmp, "target.lcm")
+        if args.pipe:
+            # QEMU's UART on its stdout, piped into the bridge (semihosting
+            # goes to QEMU's stderr)
+            cmd = qemu_cmd(args, "run " + fw, "stdio")
+            with open(os.path.join(tmp, "console.txt"), "w+", encoding="utf-8") as console:
+                q = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=console)
+                b = subprocess.run(bridge_cmd + ["-", "--log", tlog], stdin=q.stdout,
+                                   capture_output=True, text=True, timeout=args.timeout)
+                q.stdout.close()
+                rc_t = q.wait(timeout=args.timeout)
+                console.seek(0)
+                out = console.read()
+        else:
+            rc_t, out = qemu(args, "run " + fw, uart)
+            b = subprocess.run(bridge_cmd + [uart, "--log", tlog], capture_output=True, text=True,
+                               timeout=args.timeout)
         lines = target_lines(out)
         if "run" not in lines:
             return fail(f"target printed no summary (exit {rc_t}):\n{out}")
         print("target: " + lines["run"])
         print("target: " + lines.get("insn", ""))
-        tlog = os.path.join(tmp, "target.lcm")
-        b = subprocess.run([sys.executable, os.path.join(REPO, "tools", "uart_bridge.py"), uart,
-                            "--log", tlog], capture_output=True, text=True, timeout=args.timeout)
         if b.returncode != 0:
             return fail(f"uart_bridge exit {b.returncode}: {b.stdout}{b.stderr}")
         bridge = json.loads(b.stdout)
@@ -238,6 +257,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--host-sim", help="the host build's amr_sim (plan, run)")
     ap.add_argument("--lcmtypes", help="directory with the generated amr_msgs Python package")
     ap.add_argument("--timeout", type=float, default=300.0)
+    ap.add_argument("--pipe", action="store_true",
+                    help="run: pipe QEMU's UART (-serial stdio) into the bridge instead of a file")
     args = ap.parse_args(argv)
     fw = " ".join(args.fw_args)
     if args.check in ("plan", "run") and not (args.host_sim and os.access(args.host_sim, os.X_OK)):
