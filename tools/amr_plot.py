@@ -230,10 +230,16 @@ def plot_paths(log: amrlog.AmrLog, sel: dict[str, amrlog.Run], grid: Any, map_na
             which = (f", run {run.index + 1} of {nruns}"
                      + (f" ({algo_label(run.algorithm())})" if run.algorithm() else "")
                      if nruns > 1 else "")
-            (ln,) = ax.plot(st["x"], st["y"], style, color=DRIVEN_COLOUR, lw=1.0, alpha=0.9,
-                            label="driven x, y (STATE)" + (f" {name}" if multi else "") + which,
-                            zorder=4)
+            colour = ROBOT_COLOURS[ri % len(ROBOT_COLOURS)] if multi else DRIVEN_COLOUR
+            (ln,) = ax.plot(st["x"], st["y"], style, color=colour, lw=1.2 if multi else 1.0,
+                            alpha=0.9, label="driven x, y (STATE)" + (f" {name}" if multi else "")
+                            + which, zorder=4)
             handles.append(ln)
+            if multi:
+                # where each robot stopped (a robot may stop short of a shared goal)
+                (end,) = ax.plot(st["x"][-1], st["y"][-1], "X", color=colour, ms=8, mec="black",
+                                 mew=0.6, zorder=6, label=f"final position {name}")
+                handles.append(end)
     starts, goals = [], []
     for name in names:
         rl = log.robots[name]
