@@ -1,7 +1,8 @@
 # Front door. Every target does its own set-up on a fresh Debian machine:
 # apt packages, the project .venv, configure, build. Re-runs are quick.
 #
-#   make demo     plan Case A with the paper's five optimizers, print Table 3
+#   make demo     plan Case A with the paper's five optimizers, print Table 3,
+#                 drive Case A, run Case B with both robots; figures in out/demo
 #   make test     every test: ctest suites (release and ASan+UBSan), pytest
 #   make build    build the host tree (build/host-release)
 #   make fuzz     each libFuzzer harness for FUZZ_SECONDS (default 60)
@@ -139,7 +140,16 @@ demo: build
 	  print("  success %s, planned %.3f m, driven %.3f m, final error %.4f m, max cross-track %.4f m, %.1f s" % \
 	  (d["success"], d["planned_length"], d["driven_length"], d["final_error"], d["max_cross_track"], d["duration_s"]))'
 	@PYTHONPATH=$(abspath $(BUILD))/lcmtypes $(PY) tools/amr_plot.py out/demo/case_a.lcm --map maps/case_a.yaml --out out/demo
-	@echo "Figures and the LCM log of Case A are in out/demo/"
+	@echo
+	@echo "Case B, both robots at once (maps/scenarios/case_b.yaml, docs/fleet.md):"
+	@$(AMR_SIM) run --scenario maps/scenarios/case_b.yaml --lcm-url none --log out/demo/case_b.lcm > out/demo/case_b_run.json
+	@$(PY) -c 'import json; d = json.load(open("out/demo/case_b_run.json")); \
+	  print("  min separation %.3f m; " % d["min_separation"] + "; ".join("robot %d %s%s, final error %.3f m" % \
+	  (i, r["state"], " (short of the occupied goal)" if r.get("arrived_short") else "", r["final_error"]) \
+	  for i, r in enumerate(d["robots"])))'
+	@mkdir -p out/demo/case_b
+	@PYTHONPATH=$(abspath $(BUILD))/lcmtypes $(PY) tools/amr_plot.py out/demo/case_b.lcm --map maps/case_b.yaml --out out/demo/case_b >/dev/null
+	@echo "Figures and the LCM logs are in out/demo/ (Case B: out/demo/case_b/)"
 
 
 quality: build
