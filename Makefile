@@ -3,7 +3,8 @@
 #
 #   make demo     plan Case A with the paper's five optimizers, print Table 3,
 #                 drive Case A, run Case B with both robots; figures in out/demo
-#   make test     every test: ctest suites (release and ASan+UBSan), pytest
+#   make test     every test: ctest suites (release and ASan+UBSan), fuzzers
+#                 briefly, the firmware under QEMU against the host, pytest
 #   make build    build the host tree (build/host-release)
 #   make fuzz     each libFuzzer harness for FUZZ_SECONDS (default 60)
 #   make quality  default planner (and the paper's five) vs the exact optimum
