@@ -129,9 +129,19 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
     if (ctx->ticks >= ctx->max_ticks) {
         return AMR_ERR_STATE;
     }
-    /* sleep until the period the firmware is in has ended */
-    while (g_systick_periods <= ctx->ticks) {
-        __asm__ volatile("wfi");
+    /* Sleep until the period the firmware is in has ended. The test and
+     * the WFI run with interrupts masked: a SysTick that comes between them
+     * stays pending and wakes the WFI at once (instead of being taken
+     * before the WFI, which would then sleep a whole period more); it is
+     * taken when interrupts are unmasked again. */
+    for (;;) {
+        __asm__ volatile("cpsid i" ::: "memory");
+        if (g_systick_periods > ctx->ticks) {
+            __asm__ volatile("cpsie i" ::: "memory");
+            break;
+        }
+        __asm__ volatile("dsb\n\twfi" ::: "memory");
+        __asm__ volatile("cpsie i\n\tisb" ::: "memory");
     }
     /* the plant runs every period that has passed, so a firmware that
      * overran its period sees the robot where it would be */
