@@ -317,7 +317,8 @@ static void print_robot_json(const fleet_robot_t *r, const amr_mission_t *m, flo
     amr_objective_t lo;
     amr_objective_default(&lo);
     amr_objective_terms_t t;
-    amr_objective_terms(&lo, m->cfg.plan.map, c, pr->path, pr->n_points, &t);
+    /* at the clearance the planner optimised at and the trajectory used */
+    amr_objective_terms(&lo, m->cfg.plan.map, c + m->cfg.tracking_margin, pr->path, pr->n_points, &t);
     printf("{\"id\": %d, \"success\": %s, \"state\": \"%s\", \"algorithm\": \"%s\", \"seed\": %u, "
            "\"start\": [%.9g, %.9g], \"goal\": [%.9g, %.9g], \"final_pose\": [%.9g, %.9g, %.9g], "
            "\"clearance\": %.9g, \"planning_clearance\": %.9g, \"planned_length\": %.9g, "

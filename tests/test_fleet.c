@@ -21,7 +21,17 @@ static void empty_map(amr_map_t *m)
     ck_assert_int_eq(amr_map_init(m, W, H, 0.05f, 0.0f, 0.0f, g_bits, sizeof g_bits), AMR_OK);
 }
 
-/* length, turning and the stop-turn-go energy of an L-shaped path:
+/* F(u) of objective.h, the expected sum of squared steps of a sampled
+ * unit rate box of u periods (derived independently by integration over the
+ * sampling phase; checked numerically in tools/tests/test_fleet.py terms). */
+static double box_steps_ref(double u)
+{
+    if (u <= 1.0) return 2.0 * u * u - u * u * u;
+    if (u <= 2.0) return 4.0 / 3.0 - (2.0 - u) * (2.0 - u) * (2.0 - u) / 3.0;
+    return 4.0 / 3.0;
+}
+
+/* length, turning and the filleted-drive energy of an L-shaped path:
  * (1, 1) -> (5, 1) -> (5, 2): segments of 4 m and 1 m, one turn of pi/2. */
 START_TEST(objective_terms_of_an_l_path)
 {
@@ -32,25 +42,82 @@ START_TEST(objective_terms_of_an_l_path)
     amr_objective_terms_t t;
     amr_objective_terms(&o, NULL, 0.15f, xy, 3, &t);
     double rm = 0.035 * 1.130, ki = 2.0 * 0.035 / 0.25 * 0.36;
-    /* 4 m: a sqrt(a l) = 1.41 > v_max: trapezoid, v_p = 0.4; 1 m: sqrt(0.5) = 0.707 > 0.4 too */
-    double e_seg = rm * rm * 0.5 * 0.4 * 2.0;
-    /* pi/2 at alpha 2: w_p = sqrt(2 pi / 2) = 1.772 < 4.8 */
-    double e_turn = ki * ki * 2.0 * sqrt(2.0 * PI_D / 2.0);
+    /* one leg of 5 m: sqrt(a l) = 1.58 > v_max: v_p = 0.4 */
+    double e_leg = rm * rm * 0.5 * 0.4;
+    /* fillet 0.6 (tangent length 0.6 < 1 m, the whole last segment):
+     * v_a = 0.6 / (1 + 0.125 / 0.6) = 0.497 > v_max, h = 0.4 / 0.6, an arc of
+     * 0.6 pi / 2 / 0.4 = 2.36 s > 2 Ts: F = 4 / 3; no dip */
+    double h = 0.4 / 0.6;
+    double e_turn = ki * ki * h * h * (4.0 / 3.0) / (2.0 * 0.2);
     ck_assert_double_eq_tol(t.length, 5.0, 1e-6);
     ck_assert_double_eq_tol(t.smooth, PI_D / 2.0, 1e-6);
-    ck_assert_double_eq_tol(t.energy, e_seg + e_turn, 1e-6 * (e_seg + e_turn));
+    ck_assert_double_eq_tol(t.energy, e_leg + e_turn, 1e-5 * (e_leg + e_turn));
     ck_assert(t.clearance == 0.0f); /* no map: no term */
     /* a short segment has a triangular profile: v_p = sqrt(a l) */
     const float sh[] = {0, 0, 0.1f, 0};
     amr_objective_terms(&o, NULL, 0.0f, sh, 2, &t);
     ck_assert_double_eq_tol(t.energy, rm * rm * 0.5 * sqrt(0.5 * 0.1), 1e-9);
     ck_assert(t.smooth == 0.0f);
+    /* a slight bend of 0.02 rad midway along 4 m: R = 0.6, an arc of
+     * 0.6 0.02 / 0.4 = 0.03 s, u = 0.15: a cost of order phi^2, not sqrt(phi) */
+    const double phi = 0.02;
+    const float bend[] = {0, 0, 2, 0, (float)(2 + 2 * cos(phi)), (float)(2 * sin(phi))};
+    amr_objective_terms(&o, NULL, 0.0f, bend, 3, &t);
+    double u = 0.6 * phi / (0.4 * 0.2);
+    double e_bend = ki * ki * h * h * box_steps_ref(u) / (2.0 * 0.2);
+    ck_assert_double_eq_tol(t.energy, e_leg + e_bend, 1e-4 * (e_leg + e_bend));
+    ck_assert(e_bend < 2.0 * ki * ki * phi * phi / (0.2 * 0.2 * 0.2)); /* <= 2 (phi/Ts)^2 */
+    /* a tight corner: segments of 0.2 m around a pi/2 turn, R = 0.1 (half
+     * the middle segment): v_a = 0.6 / 2.25, the speed dips */
+    const float zz[] = {0, 0, 1, 0, 1, 0.2f, 2, 0.2f};
+    amr_objective_terms(&o, NULL, 0.0f, zz, 4, &t);
+    double va = 0.6 / (1.0 + 0.125 / 0.1), hz = va / 0.1, uz = 0.1 * PI_D / 2.0 / (va * 0.2);
+    double e_zz = rm * rm * 0.5 * 0.4 +
+                  2.0 * (ki * ki * hz * hz * box_steps_ref(uz) / 0.4 + rm * rm * 0.5 * (0.4 - va));
+    ck_assert_double_eq_tol(t.energy, e_zz, 1e-4 * e_zz);
     /* the weighted sum */
     o.w_smooth = 2.0f;
     o.w_energy = 10.0f;
     amr_objective_terms(&o, NULL, 0.15f, xy, 3, &t);
     ck_assert(!amr_objective_is_length(&o));
-    ck_assert_double_eq_tol(amr_objective_value(&o, &t), 5.0 + PI_D + 10.0 * (e_seg + e_turn), 1e-5);
+    ck_assert_double_eq_tol(amr_objective_value(&o, &t), 5.0 + PI_D + 10.0 * (e_leg + e_turn), 1e-5);
+}
+END_TEST
+
+/* With a map, the fillet radius is the one amr_traj_build gives the corner
+ * (an obstacle inside the turn shrinks it), so the energy term is the
+ * formula at the trajectory's own radius. */
+START_TEST(objective_fillet_is_the_trajectorys)
+{
+    amr_map_t m;
+    empty_map(&m);
+    for (int cy = 0; cy < 40; ++cy)
+        for (int cx = 95; cx < 105; ++cx) amr_map_set(&m, cx, cy, true); /* x 4.75-5.25, y 0-2 */
+    const float c = 0.18f;
+    const float xy[] = {3.0f, 3.0f, 5.45f, 2.2f, 5.45f, 0.5f};
+    static amr_traj_t tr;
+    amr_traj_limits_t lim;
+    amr_traj_limits_default(&lim);
+    ck_assert_int_eq(amr_traj_build(&tr, &m, c, xy, 3, &lim), AMR_OK);
+    double R = 0.0;
+    for (uint32_t i = 0; i < tr.n_pieces; ++i) {
+        if (tr.piece[i].kind == AMR_PIECE_ARC) R = 1.0 / fabs((double)tr.piece[i].curvature);
+    }
+    ck_assert(R > 0.01 && R < 0.59); /* shrunk for the obstacle */
+    amr_objective_t o;
+    amr_objective_default(&o);
+    amr_objective_terms_t t, tfree;
+    amr_objective_terms(&o, &m, c, xy, 3, &t);
+    amr_objective_terms(&o, NULL, c, xy, 3, &tfree);
+    double rm = 0.035 * 1.130, ki = 2.0 * 0.035 / 0.25 * 0.36;
+    double phi = fabs(atan2(-1.7, 0.0) - atan2(-0.8, 2.45)); /* -18 to -90 degrees */
+    double va = 0.6 / (1.0 + 0.125 / R);
+    va = va < 0.4 ? va : 0.4;
+    double h = va / R, u = R * phi / (va * 0.2);
+    double e = rm * rm * 0.5 * 0.4 + ki * ki * h * h * box_steps_ref(u) / 0.4 +
+               rm * rm * 0.5 * (0.4 - va);
+    ck_assert_double_eq_tol(t.energy, e, 1e-4 * e);
+    ck_assert(t.energy > tfree.energy); /* the unshrunk fillet would cost less */
 }
 END_TEST
 
@@ -246,6 +313,7 @@ static Suite *fleet_suite(void)
     TCase *tc = tcase_create("core");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, objective_terms_of_an_l_path);
+    tcase_add_test(tc, objective_fillet_is_the_trajectorys);
     tcase_add_test(tc, objective_clearance_and_turn_back);
     tcase_add_test(tc, energy_weight_lowers_the_energy_term);
     tcase_add_test(tc, path_free_after_a_map_update);

@@ -325,6 +325,35 @@ def cost_summary(runs: list[CostRun]) -> dict:
             "terms": {t: mean([r.terms[t] for r in ok]) for t in TERMS}}
 
 
+def _ranks(xs: list[float]) -> list[float]:
+    """Ranks 1..n, ties given their mean rank."""
+    order = sorted(range(len(xs)), key=lambda i: xs[i])
+    r = [0.0] * len(xs)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and xs[order[j + 1]] == xs[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            r[order[k]] = (i + j) / 2.0 + 1.0
+        i = j + 1
+    return r
+
+
+def spearman(pairs: list[tuple[float, float]]) -> float | None:
+    """Spearman's rank correlation of (x, y) pairs; None below 3 pairs or with a constant side."""
+    if len(pairs) < 3:
+        return None
+    rx, ry = _ranks([p[0] for p in pairs]), _ranks([p[1] for p in pairs])
+    mx, my = statistics.fmean(rx), statistics.fmean(ry)
+    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
+    sxx = sum((a - mx) ** 2 for a in rx)
+    syy = sum((b - my) ** 2 for b in ry)
+    if sxx == 0.0 or syy == 0.0:
+        return None
+    return sxy / math.sqrt(sxx * syy)
+
+
 def cost_section(study: dict[str, list[CostRun]], scen: str, seeds: int) -> list[str]:
     """The Markdown section "Multi-objective cost on Case A"."""
     rel = os.path.relpath(scen, ROOT)
@@ -334,7 +363,8 @@ def cost_section(study: dict[str, list[CostRun]], scen: str, seeds: int) -> list
              f"plant). Torque energy is the summary's `torque_energy`, the sum over periods of "
              f"(tau_r^2 + tau_l^2) Ts of the wheel torques commanded ({UNITS['torque_energy']}); "
              f"wheel work is `wheel_work` ({UNITS['wheel_work']}); the terms are the summary's "
-             f"`terms` of the planned polyline (firmware/include/amr/objective.h: length "
+             f"`terms` of the planned polyline at the planning clearance "
+             f"(firmware/include/amr/objective.h: length "
              f"{UNITS['length']}, clearance {UNITS['clearance']}, smooth {UNITS['smooth']}, energy "
              f"{UNITS['energy']}, whatever the weights). Means, min and max over the runs that "
              f"arrived.", "",
@@ -361,6 +391,15 @@ def cost_section(study: dict[str, list[CostRun]], scen: str, seeds: int) -> list
                   f"{fmt(e['te_mean'])} {UNITS['torque_energy']}; lower on {lower} of {len(paired)} "
                   f"seeds), the mean wheel work by {e['work'] / b['work'] - 1.0:+.1%} and the mean "
                   f"driven length by {e['driven'] / b['driven'] - 1.0:+.1%}.", ""]
+    distinct = {spec: len({(r.planned_length, r.torque_energy) for r in runs if r.success})
+                for spec, runs in study.items()}
+    lines += ["Distinct plans over the seeds (planned length and torque energy): "
+              + ", ".join(f"`{x}` {n}" for x, n in distinct.items()) + ".", ""]
+    rho = spearman([(r.terms["energy"], r.torque_energy) for runs in study.values()
+                    for r in runs if r.success])
+    if rho is not None:
+        lines += [f"Rank correlation (Spearman) of the planned energy term with the torque "
+                  f"energy driven, over every run that arrived: {rho:.2f}.", ""]
     same = [spec for spec, runs in study.items() if len(runs) > 1 and all(
         r.success and (r.torque_energy, r.planned_length) == (runs[0].torque_energy, runs[0].planned_length)
         for r in runs)]
@@ -376,9 +415,12 @@ def cost_section(study: dict[str, list[CostRun]], scen: str, seeds: int) -> list
                 f"{fmt(ok[lo]['terms']['energy'])})")
         if lo_term != lo:
             text += (f"; the lowest planned energy term is that of `{lo_term}` "
-                     f"({fmt(ok[lo_term]['terms']['energy'])}): the energy term of the plan (a "
-                     f"stop-turn-go motion of the polyline) does not rank these costs as the torque "
-                     f"energy driven on the smooth reference does")
+                     f"({fmt(ok[lo_term]['terms']['energy'])}): the energy term of the plan "
+                     f"(objective.h: the filleted drive, with the fillets trajectory.c would use) "
+                     f"does not rank these costs as the torque energy driven does")
+        else:
+            text += ("; it also has the lowest planned energy term: the term ranks these costs "
+                     "as the torque energy driven does")
         lines += [text + ".", ""]
     return lines
 

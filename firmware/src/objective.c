@@ -20,6 +20,8 @@ void amr_objective_default(amr_objective_t *o)
     o->a_max = 0.5f;
     o->w_max = 2.0f * 0.6f / o->robot.L;
     o->alpha_max = 2.0f;
+    o->fillet_max = 0.6f;
+    o->ts = 0.2f;
 }
 
 static bool nonneg(float v) { return amr_isfinitef(v) && v >= 0.0f; }
@@ -29,7 +31,7 @@ amr_err_t amr_objective_check(const amr_objective_t *o)
 {
     if (o == NULL || !nonneg(o->w_length) || !nonneg(o->w_clearance) || !nonneg(o->w_smooth) ||
         !nonneg(o->w_energy) || !pos(o->band) || !pos(o->v_max) || !pos(o->a_max) ||
-        !pos(o->w_max) || !pos(o->alpha_max) || amr_robot_params_check(&o->robot) != AMR_OK) {
+        !pos(o->w_max) || !pos(o->alpha_max) || !nonneg(o->fillet_max) || !pos(o->ts) || amr_robot_params_check(&o->robot) != AMR_OK) {
         return AMR_ERR_ARG;
     }
     if (!(o->w_length + o->w_clearance + o->w_smooth + o->w_energy > 0.0f)) {
@@ -80,40 +82,177 @@ static float seg_clearance(const amr_objective_t *o, const amr_map_t *m, float c
     return sum;
 }
 
-void amr_objective_terms(const amr_objective_t *o, const amr_map_t *map, float c,
-                         const float *xy, uint32_t n, amr_objective_terms_t *t)
+/* F(u) of objective.h: the expected sum of squared sample-to-sample steps
+ * of a unit turn-rate box of duration u Ts seen through one-period chords. */
+static float box_steps(float u)
+{
+    if (u <= 1.0f) {
+        return u * u * (2.0f - u);
+    }
+    if (u < 2.0f) {
+        float e = 2.0f - u;
+        return (4.0f - e * e * e) / 3.0f;
+    }
+    return 4.0f / 3.0f;
+}
+
+/* Linear part of a leg driven from rest to rest: (r M)^2 a_max v_p. */
+static float leg_energy(const amr_objective_t *o, float rm, float len)
+{
+    if (!(len > 0.0f)) {
+        return 0.0f;
+    }
+    float vp = sqrtf(o->a_max * len);
+    vp = vp < o->v_max ? vp : o->v_max;
+    return rm * rm * o->a_max * vp;
+}
+
+/* trajectory.c's test of a fillet arc (centre, radius R, from angle a0
+ * sweeping da), repeated here so that the energy term sees the radius the
+ * trajectory will use: the inscribed chords, ARC_CHORD_ANGLE apart, must be
+ * free at c + their sagitta + that of the chords the robot drives. */
+#define ARC_CHORD_ANGLE 0.15f
+static bool arc_free(const amr_objective_t *o, const amr_map_t *map, float c, float cx,
+                     float cy, float R, float a0, float da)
+{
+    uint32_t m = (uint32_t)(fabsf(da) / ARC_CHORD_ANGLE) + 1u;
+    float step = da / (float)m;
+    float sag = R * (1.0f - amr_cosf(0.5f * step));
+    float wheel_max = 0.5f * o->w_max * o->robot.L;
+    float v_arc = wheel_max / (1.0f + 0.5f * o->robot.L / R);
+    if (v_arc > o->v_max) v_arc = o->v_max;
+    float drive_angle = v_arc * o->ts / R;
+    if (drive_angle > AMR_PI_F) drive_angle = AMR_PI_F;
+    sag += R * (1.0f - amr_cosf(0.5f * drive_angle));
+    float px = cx + R * amr_cosf(a0), py = cy + R * amr_sinf(a0);
+    for (uint32_t k = 1; k <= m; ++k) {
+        float a = a0 + step * (float)k;
+        float qx = cx + R * amr_cosf(a), qy = cy + R * amr_sinf(a);
+        if (!amr_segment_free(map, px, py, qx, qy, c + sag)) {
+            return false;
+        }
+        px = qx;
+        py = qy;
+    }
+    return true;
+}
+
+/* The fillet radius trajectory.c gives the vertex (vx, vy) entered on
+ * heading h_in and turning by dth (signed): r0 (already capped by the
+ * segments) halved until the arc is free; 0 when none of at least
+ * AMR_OBJECTIVE_MIN_FILLET is (a sharp corner). Without a map: r0. */
+static float fillet_radius(const amr_objective_t *o, const amr_map_t *map, float c, float vx,
+                           float vy, float h_in, float dth, float r0)
+{
+    if (map == NULL) {
+        return r0 >= AMR_OBJECTIVE_MIN_FILLET ? r0 : 0.0f;
+    }
+    float a = fabsf(dth);
+    float half_tan = amr_sinf(0.5f * a) / amr_cosf(0.5f * a);
+    float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
+    float sgn = dth > 0.0f ? 1.0f : -1.0f;
+    for (float r = r0; r >= AMR_OBJECTIVE_MIN_FILLET; r *= 0.5f) {
+        float dd = r * half_tan;
+        float t1x = vx - dd * ux, t1y = vy - dd * uy;
+        float cx = t1x - sgn * r * uy, cy = t1y + sgn * r * ux;
+        float a0 = amr_atan2f(t1y - cy, t1x - cx);
+        if (arc_free(o, map, c, cx, cy, r, a0, dth)) {
+            return r;
+        }
+    }
+    return 0.0f;
+}
+
+/* The terms, the clearance term on map_c (NULL: 0) and the fillets checked
+ * against map_f (NULL: not shrunk for obstacles). */
+static void terms_on(const amr_objective_t *o, const amr_map_t *map_c, const amr_map_t *map_f,
+                     float c, const float *xy, uint32_t n, amr_objective_terms_t *t)
 {
     t->length = t->clearance = t->smooth = t->energy = 0.0f;
     const float rm = o->robot.r * o->robot.M;
     const float ki = 2.0f * o->robot.r / o->robot.L * o->robot.I;
+    const float wheel_max = 0.5f * o->w_max * o->robot.L;
     float hx = 0.0f, hy = 0.0f; /* unit direction of the last non-empty segment */
-    bool have_dir = false;
+    float h_prev = 0.0f;        /* its heading */
+    float l_prev = 0.0f;        /* its length */
+    bool have_dir = false, prev_first = true; /* the last segment starts the path */
+    float leg = 0.0f;           /* length of the current leg (between stops) */
+    uint32_t last_seg = 0;      /* the last non-empty segment */
+    for (uint32_t i = n > 1 ? n - 1 : 0; i-- > 0;) {
+        float dx = xy[2 * i + 2] - xy[2 * i], dy = xy[2 * i + 3] - xy[2 * i + 1];
+        if (sqrtf(dx * dx + dy * dy) >= 1e-6f) {
+            last_seg = i;
+            break;
+        }
+    }
     for (uint32_t i = 0; i + 1 < n; ++i) {
         float ax = xy[2 * i], ay = xy[2 * i + 1], bx = xy[2 * i + 2], by = xy[2 * i + 3];
         float dx = bx - ax, dy = by - ay;
         float l = sqrtf(dx * dx + dy * dy);
         t->length += l;
-        if (map != NULL) {
-            t->clearance += seg_clearance(o, map, c, ax, ay, bx, by);
+        if (map_c != NULL) {
+            t->clearance += seg_clearance(o, map_c, c, ax, ay, bx, by);
         }
-        if (!(l > 0.0f)) {
-            continue;
+        if (!(l >= 1e-6f)) {
+            continue; /* a repeated point: the trajectory drops it */
         }
-        float vp = sqrtf(o->a_max * l);
-        vp = vp < o->v_max ? vp : o->v_max;
-        t->energy += rm * rm * o->a_max * vp;
         float ux = dx / l, uy = dy / l;
+        float head = amr_atan2f(dy, dx);
         if (have_dir) {
+            /* the turn as the smooth term has it; the signed turn as
+             * trajectory.c computes it for the fillet */
             float phi = fabsf(amr_atan2f(hx * uy - hy * ux, hx * ux + hy * uy));
+            float dth = amr_wrap_pi(head - h_prev);
             t->smooth += phi;
-            float wp = sqrtf(o->alpha_max * phi);
-            wp = wp < o->w_max ? wp : o->w_max;
-            t->energy += ki * ki * o->alpha_max * wp;
+            if (phi >= 1e-5f) {
+                /* the fillet radius of trajectory.c before any shrinking for
+                 * obstacles: fillet_max, or less where the tangent length
+                 * would pass the segment's middle (its end next to start or
+                 * goal) */
+                bool last = i == last_seg;
+                float half_tan = amr_sinf(0.5f * phi) / amr_cosf(0.5f * phi);
+                float dmax = (prev_first ? 1.0f : 0.5f) * l_prev;
+                float dout = (last ? 1.0f : 0.5f) * l;
+                dmax = dout < dmax ? dout : dmax;
+                float R = o->fillet_max;
+                if (R * half_tan > dmax) {
+                    R = dmax / half_tan;
+                }
+                R = fillet_radius(o, map_f, c, ax, ay, h_prev, dth, R);
+                if (R > 0.0f) {
+                    /* an arc at the wheel-limited speed: the turn rate steps
+                     * to h = v_a / R for tau = R phi / v_a, the speed dips
+                     * from v_max to v_a and back */
+                    float va = wheel_max / (1.0f + 0.5f * o->robot.L / R);
+                    va = va < o->v_max ? va : o->v_max;
+                    float h = va / R;
+                    float u = R * phi / (va * o->ts);
+                    t->energy += ki * ki * h * h * box_steps(u) / (2.0f * o->ts);
+                    t->energy += rm * rm * o->a_max * (o->v_max - va);
+                } else {
+                    /* a sharp corner: the leg ends, the robot turns in place */
+                    float wp = sqrtf(o->alpha_max * phi);
+                    wp = wp < o->w_max ? wp : o->w_max;
+                    t->energy += ki * ki * o->alpha_max * wp + leg_energy(o, rm, leg);
+                    leg = 0.0f;
+                }
+            }
+            prev_first = false;
         }
+        leg += l;
         hx = ux;
         hy = uy;
+        h_prev = head;
+        l_prev = l;
         have_dir = true;
     }
+    t->energy += leg_energy(o, rm, leg);
+}
+
+void amr_objective_terms(const amr_objective_t *o, const amr_map_t *map, float c,
+                         const float *xy, uint32_t n, amr_objective_terms_t *t)
+{
+    terms_on(o, map, map, c, xy, n, t);
 }
 
 float amr_objective_value(const amr_objective_t *o, const amr_objective_terms_t *t)
@@ -137,10 +276,19 @@ float amr_objective_path_cost(const amr_objective_t *o, const amr_problem_t *pro
     }
     xy[2 * k + 2] = prob->goal[0];
     xy[2 * k + 3] = prob->goal[1];
-    /* the clearance term is the expensive one: only when it is weighted */
-    const amr_map_t *map = o->w_clearance > 0.0f ? prob->map : NULL;
+    /* the map-dependent parts only when they are weighted */
     amr_objective_terms_t t;
-    amr_objective_terms(o, map, prob->clearance, xy, k + 2u, &t);
+    terms_on(o, o->w_clearance > 0.0f ? prob->map : NULL, o->w_energy > 0.0f ? prob->map : NULL,
+             prob->clearance, xy, k + 2u, &t);
     t.length = length;
+    return amr_objective_value(o, &t);
+}
+
+float amr_objective_polyline_cost(const amr_objective_t *o, const amr_problem_t *prob,
+                                  const float *xy, uint32_t n)
+{
+    amr_objective_terms_t t;
+    terms_on(o, o->w_clearance > 0.0f ? prob->map : NULL, o->w_energy > 0.0f ? prob->map : NULL,
+             prob->clearance, xy, n, &t);
     return amr_objective_value(o, &t);
 }

@@ -176,7 +176,8 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
         return out->success ? AMR_OK : AMR_ERR_NO_PATH;
     }
 
-    /* 2. Coarse any-angle seeds on two lattices; keep the shorter. */
+    /* 2. Coarse any-angle seeds on two lattices; keep the shorter (with an
+     * objective: the one of lower objective). */
     uint16_t f = amr_search_block_side(req->map);
     float lattice = (float)f * req->map->resolution;
     uint32_t checks = 0, n = 0;
@@ -196,7 +197,9 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
         search_err = AMR_OK;
         m = amr_path_shortcut(prob, buf, m);
         m = amr_path_refine(prob, buf, m, lattice, 1e-3f, 50, &checks);
-        float len = amr_polyline_length(buf, m);
+        float len = prob->objective != NULL
+                        ? amr_objective_polyline_cost(prob->objective, prob, buf, m)
+                        : amr_polyline_length(buf, m);
         if (n == 0) {
             n = m;
             best_len = len;
@@ -271,11 +274,8 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
                                         200, &checks);
         if (prob->objective != NULL) {
             /* refinement shortens: keep it only when it lowers the objective */
-            amr_objective_terms_t ta, tb;
-            amr_objective_terms(prob->objective, prob->map, prob->clearance, before, n_before, &tb);
-            amr_objective_terms(prob->objective, prob->map, prob->clearance, out->path,
-                                out->n_points, &ta);
-            if (amr_objective_value(prob->objective, &tb) < amr_objective_value(prob->objective, &ta)) {
+            if (amr_objective_polyline_cost(prob->objective, prob, before, n_before) <
+                amr_objective_polyline_cost(prob->objective, prob, out->path, out->n_points)) {
                 memcpy(out->path, before, sizeof(float) * 2u * n_before);
                 out->n_points = n_before;
             }

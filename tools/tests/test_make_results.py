@@ -116,3 +116,13 @@ def test_section_from_real_amr_sim_two_seeds(amr_sim: str) -> None:
         assert all(math.isfinite(float(c)) for c in row[2:])
     assert any(ln.startswith("Against the length-only cost (`length=1`), the energy-weighted cost")
                for ln in lines)
+
+
+def test_spearman_against_hand_values() -> None:
+    # perfectly monotone, reversed, and a hand-computed case with a tie:
+    # x ranks 1, 2.5, 2.5, 4; y ranks 1, 3, 2, 4 -> rho = 4.5 / sqrt(4.5 * 5)
+    assert mr.spearman([(1, 10), (2, 20), (3, 35)]) == pytest.approx(1.0)
+    assert mr.spearman([(1, 3), (2, 2), (3, 1)]) == pytest.approx(-1.0)
+    assert mr.spearman([(1, 1), (2, 3), (2, 2), (5, 9)]) == pytest.approx(4.5 / math.sqrt(4.5 * 5))
+    assert mr.spearman([(1, 1), (2, 2)]) is None
+    assert mr.spearman([(1, 1), (1, 2), (1, 3)]) is None
