@@ -81,7 +81,8 @@ bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *
 
 bool sim_faults_is_option(const char *opt)
 {
-    return strcmp(opt, "--actuation-delay") == 0 || strcmp(opt, "--pose-filter") == 0;
+    return strcmp(opt, "--actuation-delay") == 0 || strcmp(opt, "--pose-filter") == 0 ||
+           strcmp(opt, "--motor-limit") == 0 || strcmp(opt, "--odometry") == 0;
 }
 
 bool sim_faults_option(sim_faults_t *f, const char *opt, const char *val, char *msg, size_t len)
@@ -96,13 +97,34 @@ bool sim_faults_option(sim_faults_t *f, const char *opt, const char *val, char *
         f->actuation_delay_set = true;
         return true;
     }
+    if (strcmp(opt, "--odometry") == 0) {
+        if (strcmp(val, "on") == 0 || strcmp(val, "off") == 0) {
+            f->odometry_off = strcmp(val, "off") == 0;
+            return true;
+        }
+        snprintf(msg, len, "%s: '%s' is not on or off", opt, val);
+        return false;
+    }
     float k = 0.0f;
+    if (strcmp(opt, "--motor-limit") == 0) {
+        if (!cli_float(opt, val, &k, sub, sizeof sub) || !(k > 0.0f && k <= 100.0f)) {
+            snprintf(msg, len, "%s: '%s' is not a number in (0, 100] m/s", opt, val);
+            return false;
+        }
+        f->motor_limit = k;
+        return true;
+    }
     if (!cli_float(opt, val, &k, sub, sizeof sub) || !(k > 0.0f && k <= 1.0f)) {
         snprintf(msg, len, "%s: '%s' is not a number in (0, 1]", opt, val);
         return false;
     }
     f->pose_filter = k;
     return true;
+}
+
+float sim_faults_motor_limit(const sim_faults_t *f)
+{
+    return f->motor_limit > 0.0f ? f->motor_limit : f->hal.saturate;
 }
 
 uint32_t sim_faults_actuation_delay(const sim_faults_t *f)
@@ -138,9 +160,10 @@ void sim_faults_json(const sim_faults_t *f, char *buf, size_t len)
     snprintf(buf, len,
              "{\"slip\": %.9g, \"noise\": %.9g, \"noise_theta\": %.9g, \"drop\": %.9g, "
              "\"delay\": %u, \"saturate\": %.9g, \"seed\": %u, \"actuation_delay\": %u, "
-             "\"pose_filter\": %.9g}",
+             "\"pose_filter\": %.9g, \"motor_limit\": %.9g, \"odometry\": %s}",
              (double)h->slip, (double)h->noise_xy, (double)h->noise_theta, (double)h->drop,
              (unsigned)h->delay, (double)h->saturate, (unsigned)h->seed,
              (unsigned)sim_faults_actuation_delay(f),
-             (double)sim_faults_pose_filter(f));
+             (double)sim_faults_pose_filter(f), (double)sim_faults_motor_limit(f),
+             f->odometry_off ? "false" : "true");
 }

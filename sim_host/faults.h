@@ -22,6 +22,11 @@ typedef struct {
     bool actuation_delay_set;
     uint32_t actuation_delay;
     float pose_filter;
+    /* The motors' limit the firmware is told (--motor-limit; 0: the
+     * injected saturation, else the mission's default) and whether it uses
+     * the wheel encoders (--odometry on|off, default on). */
+    float motor_limit;
+    bool odometry_off;
 } sim_faults_t;
 
 /* Help text of the two options (for run --help). */
@@ -40,7 +45,12 @@ typedef struct {
     "  --pose-filter K   weight (0, 1] of a pose measurement against the pose\n"      \
     "                    predicted from the commands sent (default: the Kalman\n"   \
     "                    weight of --fault noise=S against 0.005 m per period\n"    \
-    "                    of model error; 1, off, without noise)\n"
+    "                    of model error; 1, off, without noise)\n"              \
+    "  --motor-limit V   the motors' limit, m/s, the firmware is told: its\n"       \
+    "                    commands and (at 0.8 V) its reference stay within it\n"  \
+    "                    (default: that of --fault saturate=V, else 1)\n"         \
+    "  --odometry on|off the pose filter's prior from the wheel encoders' speeds\n" \
+    "                    (default on) or from the commands as sent (off)\n"
 
 void sim_faults_init(sim_faults_t *f);
 
@@ -49,11 +59,15 @@ void sim_faults_init(sim_faults_t *f);
 bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *msg, size_t len);
 
 /* True when opt is one of the firmware-side options above
- * (--actuation-delay, --pose-filter). */
+ * (--actuation-delay, --pose-filter, --motor-limit, --odometry). */
 bool sim_faults_is_option(const char *opt);
 
 /* Parses the value of such an option; false with a one-line message. */
 bool sim_faults_option(sim_faults_t *f, const char *opt, const char *val, char *msg, size_t len);
+
+/* The motors' limit the firmware is told about (m/s), 0 for the mission's
+ * default. */
+float sim_faults_motor_limit(const sim_faults_t *f);
 
 /* The actuation delay the firmware is told about. */
 uint32_t sim_faults_actuation_delay(const sim_faults_t *f);

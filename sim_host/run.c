@@ -114,6 +114,10 @@ int cmd_run(int argc, char **argv)
     }
     cfg.actuation_delay = sim_faults_actuation_delay(&o.faults);
     cfg.pose_filter = sim_faults_pose_filter(&o.faults);
+    cfg.odometry = !o.faults.odometry_off;
+    if (sim_faults_motor_limit(&o.faults) > 0.0f) {
+        cfg.wheel_hw_max = sim_faults_motor_limit(&o.faults);
+    }
     static hal_ctx_t hal;
     hal_host_init(&hal, o.start[0], o.start[1], o.have_heading ? o.heading : 0.0f, cfg.robot.L,
                   0.2f, MAX_TICKS);

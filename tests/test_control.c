@@ -231,7 +231,7 @@ START_TEST(predictor_converges_on_delayed_plant_analytic)
                           "delay %u tick %u: error %.7f, want %.7f", (unsigned)d, (unsigned)t,
                           1.0 - pl.x, want);
             amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
-            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &pred), AMR_OK);
+            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, &pred), AMR_OK);
             amr_wheel_cmd_t c;
             ck_assert_int_eq(amr_tracker_track(&tk, &pred, &goal, &goal, &c), AMR_OK);
             dplant_step(&pl, &c, 0.25, 0.2);
@@ -263,7 +263,7 @@ START_TEST(predictor_keeps_deadbeat_under_delay)
                 }
             }
             amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
-            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &pred), AMR_OK);
+            ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, &pred), AMR_OK);
             amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
             amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
             amr_wheel_cmd_t c;
@@ -327,7 +327,7 @@ START_TEST(filter_attenuates_alternating_noise)
     for (int k = 0; k < 200; ++k) {
         float s = (k % 2 == 0) ? a : -a;
         amr_pose_t z = {1.0f + s, 2.0f - s, 0.5f + s};
-        ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &est, &pred), AMR_OK);
         /* nothing was sent: nothing in flight, the prediction is the estimate */
         ck_assert(memcmp(&est, &pred, sizeof est) == 0);
         if (k == 0) {
@@ -351,19 +351,19 @@ START_TEST(predictor_edge_cases)
     ck_assert_int_eq(amr_tracker_set_compensation(&tk, 0u, NAN), AMR_ERR_ARG);
     ck_assert_int_eq(amr_tracker_set_compensation(NULL, 0u, 1.0f), AMR_ERR_ARG);
     amr_pose_t bad = {NAN, 0.0f, 0.0f}, z = {1.0f, 2.0f, 3.0f}, est, pred;
-    ck_assert_int_eq(amr_tracker_predict(&tk, &bad, &est, &pred), AMR_ERR_ARG);
-    ck_assert_int_eq(amr_tracker_predict(&tk, NULL, &est, &pred), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &bad, NULL, &est, &pred), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_tracker_predict(&tk, NULL, NULL, &est, &pred), AMR_ERR_ARG);
     /* delay 0, filter 1: the measurement itself, twice */
-    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &est, &pred), AMR_OK);
     ck_assert(memcmp(&est, &z, sizeof z) == 0 && memcmp(&pred, &z, sizeof z) == 0);
-    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL), AMR_OK);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, NULL), AMR_OK);
 
     /* the ring: more commands than it holds; the prediction goes through
      * the last `delay` of them (computed here with the plant step) */
     const uint32_t d = AMR_TRACKER_MAX_DELAY;
     tracker_with(&tk, 1.0f, d, 1.0f);
     amr_pose_t start = {0.0f, 0.0f, 0.0f};
-    ck_assert_int_eq(amr_tracker_predict(&tk, &start, NULL, &pred), AMR_OK);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &start, NULL, NULL, &pred), AMR_OK);
     amr_wheel_cmd_t sent[40];
     for (uint32_t k = 0; k < 40; ++k) {
         amr_traj_ref_t next = {0.01f * (float)(k + 1u), 0.002f * (float)(k * k % 7u), 0.0f,
@@ -374,12 +374,75 @@ START_TEST(predictor_edge_cases)
     for (uint32_t k = 40u - d; k < 40u; ++k) {
         amr_plant_step(&want, sent[k].v_r, sent[k].v_l, 0.25f, 0.2f);
     }
-    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &est, &pred), AMR_OK);
     ck_assert(memcmp(&pred, &want, sizeof want) == 0);
     /* reset: nothing in flight any more (the motors were stopped) */
     amr_tracker_reset(&tk);
-    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &est, &pred), AMR_OK);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, &est, &pred), AMR_OK);
     ck_assert(memcmp(&pred, &z, sizeof z) == 0);
+}
+END_TEST
+
+/* Odometry in the filter's prior. A robot at rest at z0, heading 0.3,
+ * filter K = 0.4, delay 1: the tracker sends u1 (0.3 m/s straight: 0.06 m
+ * per period) at tick 0, u2 at tick 1. The motors never drove u1 (lost: the
+ * encoders say 0) and the robot is measured at z0 again at tick 2:
+ *   with odometry   prior = plant(z0, 0) = z0, est = z0 exactly;
+ *   as sent         prior = z0 + 0.06 (cos, sin) 0.3, est = z0 + (1 - K) 0.06;
+ * both predict through u2, still in flight, as sent: pred = plant(est, u2).
+ * Clipped to 0.2 m/s instead (encoders 0.2, the robot 0.04 m on): est is
+ * the true pose, whatever K. */
+START_TEST(odometry_prior_analytic)
+{
+    const float K = 0.4f, th = 0.3f;
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 1u, K);
+    /* v +- w L / 2 */
+    amr_tracker_sent_t u = amr_tracker_wheels(&tk, 0.3f, 1.0f);
+    ck_assert_float_eq_tol(u.v_r, 0.425f, 1e-7f);
+    ck_assert_float_eq_tol(u.v_l, 0.175f, 1e-7f);
+    for (int mode = 0; mode < 3; ++mode) {
+        tracker_with(&tk, 1.0f, 1u, K);
+        amr_pose_t z0 = {1.0f, 2.0f, th}, est, pred;
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z0, NULL, &est, &pred), AMR_OK);
+        amr_traj_ref_t r1 = {1.0f + 0.06f * cosf(th), 2.0f + 0.06f * sinf(th), th, 0.3f, 0.0f,
+                             0.06f, false};
+        amr_wheel_cmd_t c1, c2;
+        ck_assert_int_eq(amr_tracker_step(&tk, &z0, &r1, &c1), AMR_OK);
+        ck_assert_float_eq_tol(c1.v_r, 0.3f, 1e-5f);
+        ck_assert_float_eq_tol(c1.v_l, 0.3f, 1e-5f);
+        /* tick 1: u1 in flight, nothing driven yet (the encoders say 0) */
+        amr_tracker_sent_t still = {0.0f, 0.0f};
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z0, &still, &est, &pred), AMR_OK);
+        ck_assert_int_eq(amr_tracker_step(&tk, &z0, &r1, &c2), AMR_OK);
+        /* tick 2: the period u1 should have driven is over */
+        amr_tracker_sent_t odo = {0.0f, 0.0f};
+        amr_pose_t z = z0;
+        double ahead = 0.0; /* est - z0 along the heading */
+        if (mode == 1) {
+            ahead = (1.0 - K) * 0.06; /* as sent, the robot did not move */
+        } else if (mode == 2) {
+            odo.v_r = odo.v_l = 0.2f; /* clipped: 0.04 m */
+            amr_plant_step(&z, 0.2f, 0.2f, 0.25f, 0.2f);
+            ahead = 0.04;
+        }
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, mode == 1 ? NULL : &odo, &est, &pred),
+                         AMR_OK);
+        ck_assert_msg(fabs(est.x - (1.0 + ahead * cos(th))) < 1e-6 &&
+                          fabs(est.y - (2.0 + ahead * sin(th))) < 1e-6 &&
+                          fabs(est.theta - th) < 1e-6,
+                      "mode %d: est (%.7f, %.7f, %.7f)", mode, (double)est.x, (double)est.y,
+                      (double)est.theta);
+        amr_pose_t want = est;
+        amr_plant_step(&want, c2.v_r, c2.v_l, 0.25f, 0.2f);
+        ck_assert(memcmp(&pred, &want, sizeof want) == 0);
+    }
+    amr_tracker_sent_t bad = {NAN, 0.0f};
+    amr_pose_t z = {0.0f, 0.0f, 0.0f};
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &bad, NULL, NULL), AMR_ERR_ARG);
+    bad.v_r = 0.0f;
+    bad.v_l = INFINITY;
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &bad, NULL, NULL), AMR_ERR_ARG);
 }
 END_TEST
 
@@ -455,6 +518,7 @@ static Suite *control_suite(void)
     tcase_add_test(u, filter_gain_is_steady_state_kalman);
     tcase_add_test(u, filter_attenuates_alternating_noise);
     tcase_add_test(u, predictor_edge_cases);
+    tcase_add_test(u, odometry_prior_analytic);
     tcase_add_test(u, mission_arrives_on_host_plant);
     tcase_add_test(u, mission_unreachable_goal_faults);
     suite_add_tcase(s, u);

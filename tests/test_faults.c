@@ -35,9 +35,12 @@ typedef struct {
     float gain;
     uint32_t delay;
     float filter;
+    float motor_limit; /* 0: the default wheel_hw_max */
+    bool no_odometry;
+    float worst_est;   /* out: largest |estimate - truth| while tracking, m */
 } fw_t;
 
-static drive_t drive_fw(const hal_host_faults_t *f, const fw_t *fw)
+static drive_t drive_fw(const hal_host_faults_t *f, fw_t *fw)
 {
     amr_map_t m;
     wall_map(&m);
@@ -49,6 +52,9 @@ static drive_t drive_fw(const hal_host_faults_t *f, const fw_t *fw)
         cfg.tracker_gain = fw->gain;
         cfg.actuation_delay = fw->delay;
         cfg.pose_filter = fw->filter;
+        if (fw->motor_limit > 0.0f) cfg.wheel_hw_max = fw->motor_limit;
+        cfg.odometry = !fw->no_odometry;
+        fw->worst_est = 0.0f;
     }
     ck_assert_int_eq(amr_mission_init(&g_m, &g_hal, &cfg), AMR_OK);
     ck_assert_int_eq(amr_mission_set_goal(&g_m, 8.0f, 2.0f), AMR_OK);
@@ -61,6 +67,10 @@ static drive_t drive_fw(const hal_host_faults_t *f, const fw_t *fw)
         px = g_hal.pose.x;
         py = g_hal.pose.y;
         d.st = amr_mission_step(&g_m);
+        if (fw != NULL && d.st == AMR_MISSION_TRACK && g_m.tracker.est_valid) {
+            float e = hypotf(g_m.tracker.est.x - g_hal.pose.x, g_m.tracker.est.y - g_hal.pose.y);
+            fw->worst_est = e > fw->worst_est ? e : fw->worst_est;
+        }
     }
     d.final_error = hypotf(g_hal.pose.x - 8.0f, g_hal.pose.y - 2.0f);
     d.replans = g_m.replans;
@@ -75,7 +85,7 @@ static drive_t drive(const hal_host_faults_t *f)
     return drive_fw(f, NULL);
 }
 
-static void arrives_fw(const hal_host_faults_t *f, const fw_t *fw)
+static void arrives_fw(const hal_host_faults_t *f, fw_t *fw)
 {
     drive_t d = drive_fw(f, fw);
     ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
@@ -139,7 +149,7 @@ START_TEST(delay_compensated_arrives_clear)
         hal_host_faults_t f = {0};
         f.delay = n;
         f.seed = 5;
-        fw_t fw = {1.0f, n, 1.0f};
+        fw_t fw = {1.0f, n, 1.0f, 0.0f, false, 0.0f};
         drive_t d = drive_fw(&f, &fw);
         ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
         ck_assert_uint_eq(d.replans, 0);
@@ -167,9 +177,105 @@ START_TEST(noise_filtered_arrives_clear)
         f.noise_theta = 0.04f;
         f.delay = 2;
         f.seed = seed;
-        fw_t fw = {0.5f, 2u, k};
+        fw_t fw = {0.5f, 2u, k, 0.0f, false, 0.0f};
         arrives_fw(&f, &fw);
     }
+}
+END_TEST
+
+/* hal_pose_get's v and w are the encoders': the speed the motors turned
+ * at, clipped by saturation, but not the slip on the ground (the plant's
+ * own v); a lost command is not driven (0 before any arrived). */
+START_TEST(odometry_is_what_the_motors_turned)
+{
+    ck_assert_int_eq(hal_host_init(&g_hal, 0.0f, 0.0f, 0.0f, 0.25f, 0.2f, 100), AMR_OK);
+    hal_host_faults_t f = {0};
+    f.saturate = 0.3f;
+    f.slip = 0.1f;
+    ck_assert_int_eq(hal_host_set_faults(&g_hal, &f), AMR_OK);
+    hal_wheel_cmd_t c = {0.5f, 0.1f, 0.0f, 0.0f}; /* right wheel clipped to 0.3 */
+    ck_assert_int_eq(hal_motors_set(&g_hal, &c), AMR_OK);
+    ck_assert_int_eq(hal_wait_tick(&g_hal), AMR_OK);
+    hal_pose_t p;
+    ck_assert_int_eq(hal_pose_get(&g_hal, &p), AMR_OK);
+    ck_assert_float_eq_tol(p.v, 0.2f, 1e-6f);                /* (0.3 + 0.1) / 2 */
+    ck_assert_float_eq_tol(p.w, 0.2f / 0.25f, 1e-5f);        /* (0.3 - 0.1) / L */
+    ck_assert_float_eq_tol(g_hal.v, 0.9f * 0.2f, 1e-6f);     /* the ground: slip */
+    ck_assert_float_eq_tol(g_hal.w, 0.9f * 0.8f, 1e-5f);
+    /* every command lost: nothing ever reaches the motors */
+    ck_assert_int_eq(hal_host_init(&g_hal, 0.0f, 0.0f, 0.0f, 0.25f, 0.2f, 100), AMR_OK);
+    hal_host_faults_t g = {0};
+    g.drop = 0.999f;
+    g.seed = 3;
+    ck_assert_int_eq(hal_host_set_faults(&g_hal, &g), AMR_OK);
+    ck_assert_int_eq(hal_motors_set(&g_hal, &c), AMR_OK);
+    ck_assert_int_eq(hal_wait_tick(&g_hal), AMR_OK);
+    ck_assert_int_eq(hal_pose_get(&g_hal, &p), AMR_OK);
+    ck_assert_uint_eq(g_hal.cmds_dropped, 1);
+    ck_assert_float_eq(p.v, 0.0f);
+    ck_assert_float_eq(p.w, 0.0f);
+}
+END_TEST
+
+/* Lost commands, exact pose measurements, filter weight 0.4: the prior
+ * from the encoders is the true motion, so the estimate stays on the truth
+ * (float rounding only); the prior from the commands as sent runs ahead by
+ * (1 - K) of a lost command's motion and the filter pulls it back over
+ * several periods. */
+START_TEST(odometry_keeps_estimate_on_truth_under_drop)
+{
+    hal_host_faults_t f = {0};
+    f.drop = 0.2f;
+    f.seed = 3;
+    fw_t on = {0.5f, 0u, 0.4f, 0.0f, false, 0.0f};
+    drive_t d = drive_fw(&f, &on);
+    ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
+    ck_assert_uint_gt(g_hal.cmds_dropped, 5);
+    ck_assert_msg(on.worst_est < 1e-4f, "estimate %.6f m from the truth", (double)on.worst_est);
+    fw_t off = {0.5f, 0u, 0.4f, 0.0f, true, 0.0f};
+    drive_fw(&f, &off);
+    ck_assert_msg(off.worst_est > 0.01f, "as sent: estimate only %.6f m off",
+                  (double)off.worst_est);
+}
+END_TEST
+
+/* Motors saturated at 0.35 m/s, commands 2 periods late. Told the limit,
+ * the mission builds its reference within 0.8 of it and the tracker keeps
+ * its commands within it, so the motors never clip and the predictor is
+ * exact: deadbeat (gain 1) arrives as on the fault-free plant with the
+ * same limit, 2 periods later. Not told (motors assumed 1 m/s), the
+ * commands in flight are not what the motors drive. */
+START_TEST(saturation_known_keeps_delay_deadbeat)
+{
+    fw_t lim = {1.0f, 0u, 1.0f, 0.35f, false, 0.0f};
+    drive_t ref = drive_fw(NULL, &lim);
+    ck_assert_int_eq(ref.st, AMR_MISSION_ARRIVED);
+    ck_assert_float_eq_tol(g_m.cfg.limits.wheel_max, 0.8f * 0.35f, 1e-7f);
+    ck_assert_float_le(g_m.cfg.limits.v_max, g_m.cfg.limits.wheel_max);
+    hal_host_faults_t f = {0};
+    f.saturate = 0.35f;
+    f.delay = 2;
+    f.seed = 6;
+    fw_t fw = {1.0f, 2u, 1.0f, 0.35f, false, 0.0f};
+    drive_t d = drive_fw(&f, &fw);
+    ck_assert_int_eq(d.st, AMR_MISSION_ARRIVED);
+    ck_assert_uint_eq(d.replans, 0);
+    ck_assert_uint_eq(d.ticks, ref.ticks + 2u);
+    ck_assert_float_le(d.final_error, 1e-4f);
+    ck_assert_msg(d.min_clearance >= 0.15f - 1e-5f, "clearance %.5f", (double)d.min_clearance);
+    fw.motor_limit = 0.0f;
+    d = drive_fw(&f, &fw);
+    ck_assert_msg(d.st != AMR_MISSION_ARRIVED || d.replans > 0 || d.final_error > 1e-3f,
+                  "limit not known: deadbeat anyway");
+    /* a reserve outside [0, 1) is refused */
+    amr_map_t m;
+    wall_map(&m);
+    amr_mission_config_t cfg;
+    amr_mission_config_default(&cfg, &m);
+    cfg.feedback_reserve = 1.0f;
+    ck_assert_int_eq(amr_mission_init(&g_m, &g_hal, &cfg), AMR_ERR_ARG);
+    cfg.feedback_reserve = -0.1f;
+    ck_assert_int_eq(amr_mission_init(&g_m, &g_hal, &cfg), AMR_ERR_ARG);
 }
 END_TEST
 
@@ -257,6 +363,9 @@ static Suite *faults_suite(void)
     tcase_add_test(t, saturate_alone_arrives_clear);
     tcase_add_test(t, delay_compensated_arrives_clear);
     tcase_add_test(t, noise_filtered_arrives_clear);
+    tcase_add_test(t, odometry_is_what_the_motors_turned);
+    tcase_add_test(t, odometry_keeps_estimate_on_truth_under_drop);
+    tcase_add_test(t, saturation_known_keeps_delay_deadbeat);
     tcase_add_test(t, watchdog_stops_after_two_periods);
     tcase_add_test(t, delayed_command_still_arrives);
     tcase_add_test(t, same_fault_seed_same_run);

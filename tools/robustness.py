@@ -60,7 +60,11 @@ MORE: list[Case] = [
     ("noise 0.01 m + slip 0.1", ["noise=0.01", "slip=0.1"], []),
     ("drop 0.2 + delay 1", ["drop=0.2", "delay=1"], []),
     ("drop 0.2 + noise 0.01 m", ["drop=0.2", "noise=0.01"], []),
+    ("drop 0.2 + noise 0.01 m, no odometry", ["drop=0.2", "noise=0.01"], ["--odometry", "off"]),
     ("saturate 0.35 + delay 2", ["saturate=0.35", "delay=2"], []),
+    ("saturate 0.35 + delay 2, limit not told", ["saturate=0.35", "delay=2"],
+     ["--motor-limit", "1"]),
+    ("saturate 0.35 + noise 0.01 m", ["saturate=0.35", "noise=0.01"], []),
 ]
 # Why a row of MORE does not arrive cleanly (docs/robustness.md).
 WHY: dict[str, str] = {
@@ -71,16 +75,27 @@ WHY: dict[str, str] = {
     "noise 0.01 m, not filtered": "the tracker chases the raw noise; where the reference "
     "waits for the robot (hold) the chord to it is a few cm long and its direction is mostly "
     "noise, so the robot turns towards noise and leaves the path",
-    "drop 0.2 + delay 1": "the predictor integrates the commands in flight as sent; a lost "
-    "one is not driven (the motors hold the previous one, then stop), so the prediction is "
-    "wrong by that command's motion until the measurement d periods later shows it",
-    "drop 0.2 + noise 0.01 m": "the filter's prior assumes the command was driven; after a "
-    "lost command the estimate runs ahead of the robot and the filter (weight 0.39) takes "
-    "several periods to pull it back",
-    "saturate 0.35 + delay 2": "the motors deliver less than commanded (0.35 of the "
-    "trajectory's 0.6 m/s wheel speed) and, in turns, a different curvature; the predictor "
-    "integrates the commanded speeds over the two periods in flight and is wrong by up to "
-    "0.1 m",
+    "drop 0.2 + delay 1": "the predictor integrates the command in flight as sent (whether "
+    "it will arrive is not known when the next one is computed); a lost one is not driven, "
+    "the motors repeat the previous one (two lost in a row: they stop), so the prediction is "
+    "wrong by the difference for one period and the correction comes a period later than "
+    "without delay. The odometry cannot help here: with filter weight 1 the estimate is the "
+    "measurement itself. Seed 7: at the 0.6 rad corner near (2.25, 5.38), lost commands "
+    "repeat turns of 2 rad/s, the chord tracker (which corrects position, not heading) "
+    "swings the robot 0.6 rad past the path heading, and the true path breaks the "
+    "clearance by 13.6 mm (`refpath.check_path`); the same run without delay does not",
+    "drop 0.2 + noise 0.01 m": "the filter's prior is now what the encoders measured, so a "
+    "lost command no longer pulls the estimate ahead of the robot (the row without odometry "
+    "below: 2 runs); what is left is the lost command itself: the motors repeat the previous "
+    "command for a period, under pose noise the correction is spread over several periods "
+    "by the filter (weight 0.39) and gain 0.5. Seed 18 breaks the clearance by 1.3 mm",
+    "drop 0.2 + noise 0.01 m, no odometry": "the filter's prior assumes the command was "
+    "driven; after a lost command the estimate runs ahead of the robot and the filter "
+    "(weight 0.39) takes several periods to pull it back (expected: the row odometry fixes)",
+    "saturate 0.35 + delay 2, limit not told": "the motors deliver less than commanded "
+    "(0.35 of the trajectory's 0.6 m/s wheel speed) and, in turns, a different curvature; "
+    "the predictor integrates the commanded speeds over the two periods in flight and is "
+    "wrong by up to 0.1 m (expected: this row is the problem the known limit solves)",
 }
 # Tracker gain under faults: half the pose error per period (see run --help).
 TRACKER_GAIN = 0.5
@@ -197,9 +212,34 @@ DESIGN = """\
   noise and the deadbeat turn to it spun the robot off the path (seed 2: 6 cm
   cross-track, through the 3 cm tracking margin into the clearance). The
   tracking margin is not widened and the check is the same.
-- **Slip, drop, saturation**: not modelled by the firmware; the feedback
-  (gain 0.5), the hold of the reference and the motor-side watchdog absorb
-  them.
+- **Odometry** (every fault). The port reports in `hal_pose_t` v and w the
+  speeds the wheels turned at over the last period (the wheel encoders:
+  after drop, delay, the watchdog and saturation, but not the slip on the
+  ground, which encoders cannot see). The pose filter's prior is driven by
+  them instead of by the command as sent, so a lost command (the motors
+  held the previous one or stopped) or a clipped one no longer pulls the
+  estimate away from the robot (`odometry_prior_analytic` in
+  `tests/test_control.c`; `odometry_keeps_estimate_on_truth_under_drop` in
+  `tests/test_faults.c`: with exact poses, filter 0.4 and 20 % of the
+  commands lost, the estimate stays within 1e-4 m of the truth with
+  odometry and is more than 1 cm off without). The commands still in flight
+  are integrated as sent: whether they will arrive is not known yet. A lost
+  command is not detected as such; the odometry shows what happened,
+  whatever the cause. `--odometry off` switches it off (the ablation row).
+- **Saturation** (`--fault saturate=V`). The motors' limit is a data-sheet
+  value, so it is configuration (`wheel_hw_max`; `amr_sim run` passes the
+  injected V unless `--motor-limit` says otherwise). The tracker keeps its
+  commands within it (yaw priority), and the mission builds the reference
+  within (1 - `feedback_reserve`) = 0.8 of it (the trajectory's
+  `wheel_max` and `v_max` are lowered to 0.28 m/s at V = 0.35), so the
+  corrections fit under the limit, the motors never clip and the delay
+  predictor stays exact (`saturation_known_keeps_delay_deadbeat` in
+  `tests/test_faults.c`: deadbeat under saturation 0.35 + delay 2 arrives
+  like the fault-free plant with the same limit, 2 periods later). The
+  default limits (0.6 m/s wheels of 1 m/s motors) are unchanged.
+- **Slip, drop**: not modelled by the firmware beyond the odometry; the
+  feedback (gain 0.5), the hold of the reference and the motor-side
+  watchdog absorb them.
 - **A replan that starts inside the clearance** is still refused (the mission
   faults). Backing out first is what a robotics engineer would expect from a
   robot that only grazed the clearance zone, but with the compensation no run

@@ -46,6 +46,8 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->tracker_gain = 1.0f;
     cfg->actuation_delay = 0u;
     cfg->pose_filter = 1.0f;
+    cfg->odometry = true;
+    cfg->feedback_reserve = 0.2f;
     cfg->goal_tolerance = 0.02f;
     cfg->align_tolerance = 0.01f;
     cfg->timeout_s = 30.0f;
@@ -199,11 +201,22 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     if (m == NULL || hal == NULL || cfg == NULL || cfg->plan.map == NULL ||
         !(cfg->tracking_margin >= 0.0f) || !(cfg->goal_tolerance > 0.0f) ||
         !(cfg->timeout_s > 0.0f) || !(cfg->hold_error >= 0.0f) ||
-        !(cfg->replan_drift >= 0.0f)) {
+        !(cfg->replan_drift >= 0.0f) ||
+        !(cfg->feedback_reserve >= 0.0f && cfg->feedback_reserve < 1.0f) ||
+        !(cfg->wheel_hw_max > 0.0f) || !amr_isfinitef(cfg->wheel_hw_max)) {
         return AMR_ERR_ARG;
     }
     m->hal = hal;
     m->cfg = *cfg;
+    /* the reference within what the motors can deliver, with room for the
+     * feedback */
+    float wheel_ref = (1.0f - cfg->feedback_reserve) * cfg->wheel_hw_max;
+    if (m->cfg.limits.wheel_max > wheel_ref) {
+        m->cfg.limits.wheel_max = wheel_ref;
+    }
+    if (m->cfg.limits.v_max > m->cfg.limits.wheel_max) {
+        m->cfg.limits.v_max = m->cfg.limits.wheel_max;
+    }
     m->state = AMR_MISSION_IDLE;
     m->fault = AMR_OK;
     m->telemetry_errors = 0;
@@ -402,7 +415,9 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
      * the coming command will start to act (tracking; the measurement
      * itself without delay compensation and filter) */
     amr_pose_t here, pose;
-    if (amr_tracker_predict(&m->tracker, &meas, &here, &pose) != AMR_OK) {
+    amr_tracker_sent_t odo = amr_tracker_wheels(&m->tracker, hp->v, hp->w);
+    if (amr_tracker_predict(&m->tracker, &meas, m->cfg.odometry ? &odo : NULL, &here, &pose) !=
+        AMR_OK) {
         fault(m, AMR_ERR_ARG);
         return;
     }

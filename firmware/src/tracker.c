@@ -94,11 +94,21 @@ static void record(amr_tracker_t *tk, const amr_wheel_cmd_t *out)
     }
 }
 
-amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured, amr_pose_t *est,
-                              amr_pose_t *pred)
+amr_tracker_sent_t amr_tracker_wheels(const amr_tracker_t *tk, float v, float w)
+{
+    amr_tracker_sent_t u;
+    float half = 0.5f * w * tk->robot.L;
+    u.v_r = v + half;
+    u.v_l = v - half;
+    return u;
+}
+
+amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
+                              const amr_tracker_sent_t *odo, amr_pose_t *est, amr_pose_t *pred)
 {
     if (tk == NULL || measured == NULL || !amr_isfinitef(measured->x) ||
-        !amr_isfinitef(measured->y) || !amr_isfinitef(measured->theta)) {
+        !amr_isfinitef(measured->y) || !amr_isfinitef(measured->theta) ||
+        (odo != NULL && (!amr_isfinitef(odo->v_r) || !amr_isfinitef(odo->v_l)))) {
         return AMR_ERR_ARG;
     }
     const float L = tk->robot.L, ts = tk->ts;
@@ -107,10 +117,10 @@ amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured, amr
         tk->est.theta = amr_wrap_pi(measured->theta);
         tk->est_valid = true;
     } else {
-        /* prior: the last period was driven by the command sent d + 1
-         * periods ago */
+        /* prior: the last period was driven by what the encoders
+         * measured, else by the command sent d + 1 periods ago */
         amr_pose_t e = tk->est;
-        amr_tracker_sent_t u = sent_ago(tk, tk->delay + 1u);
+        amr_tracker_sent_t u = odo != NULL ? *odo : sent_ago(tk, tk->delay + 1u);
         amr_plant_step(&e, u.v_r, u.v_l, L, ts);
         const float k = tk->filter;
         e.x += k * (measured->x - e.x);

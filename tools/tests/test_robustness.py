@@ -26,7 +26,8 @@ def test_cases_name_known_options() -> None:
     for _, specs, extra in robustness.FAULTS + robustness.MORE:
         for s in specs:
             assert s.split("=")[0] in {"slip", "noise", "drop", "delay", "saturate"}
-        assert all(not e.startswith("--") or e in {"--actuation-delay", "--pose-filter"}
+        assert all(not e.startswith("--") or e in {"--actuation-delay", "--pose-filter",
+                                                   "--motor-limit", "--odometry"}
                    for e in extra)
 
 
@@ -42,3 +43,13 @@ def test_uncompensated_delay_is_the_failure_it_was(amr_sim: str) -> None:
     case = next(c for c in robustness.MORE if c[0] == "delay 1, not compensated")
     r = robustness.evaluate(amr_sim, 1, 0.10, [case])[0]
     assert r.arrived == 0 and r.actuation_delay == 0
+
+
+def test_known_motor_limit_is_what_fixes_saturation_with_delay(amr_sim: str) -> None:
+    told = next(c for c in robustness.MORE if c[0] == "saturate 0.35 + delay 2")
+    not_told = next(c for c in robustness.MORE
+                    if c[0] == "saturate 0.35 + delay 2, limit not told")
+    r = robustness.evaluate(amr_sim, 1, 0.10, [told])[0]
+    assert (r.arrived, r.collisions_sim, r.collisions_ref, r.replans) == (1, 0, 0, 0), r
+    r = robustness.evaluate(amr_sim, 1, 0.10, [not_told])[0]
+    assert r.collisions_sim == 1 or r.replans > 0, r

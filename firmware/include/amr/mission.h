@@ -60,6 +60,17 @@ typedef struct {
      * commands sent (1: the measurement as it is). */
     uint32_t actuation_delay;
     float pose_filter;
+    /* The port reports the wheel encoders' speeds of the last period in
+     * hal_pose_t v, w: the pose filter's prior is driven by them instead of
+     * by the command as sent (a lost or clipped command shows). false for a
+     * port without encoders. */
+    bool odometry;
+    /* The reference is built for at most (1 - feedback_reserve) of the
+     * motors' limit wheel_hw_max (its wheel_max and v_max are lowered to it
+     * when they exceed it), so that the tracker's corrections fit under the
+     * limit: a command the motors cannot deliver would make the delay
+     * predictor wrong. [0, 1). */
+    float feedback_reserve;
     float goal_tolerance;      /* m */
     float align_tolerance;     /* rad: heading error accepted before driving off */
     float timeout_s;           /* beyond the trajectory's duration: then replan */
@@ -90,7 +101,8 @@ typedef struct {
 } amr_mission_config_t;
 
 /* tracking margin 0.03 m, motors 1.0 m/s, gain 1, no actuation delay,
- * pose filter 1 (off), goal 0.02 m, align
+ * pose filter 1 (off), odometry on, feedback reserve 0.2 (the default
+ * limits' 0.6 m/s wheels are within 0.8 of 1.0 m/s), goal 0.02 m, align
  * 0.01 rad, timeout 30 s, hold 0.04 m, replan at 0.08 m, 10 replans; the
  * paper's robot; default limits; robot 0, peers kept 2 x 0.15 m apart
 

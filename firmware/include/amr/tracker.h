@@ -63,21 +63,32 @@ amr_err_t amr_tracker_filter_gain(float sigma_meas, float sigma_model, float *ga
  * were stopped and the commands in flight discarded (hal_motors_stop). */
 void amr_tracker_reset(amr_tracker_t *tk);
 
+/* The wheel speeds (v_r, v_l) of a platform speed v and turn rate w on
+ * this tracker's robot: v +- w L / 2 (odometry, hal_pose_t v and w, into
+ * the form amr_tracker_predict takes). */
+amr_tracker_sent_t amr_tracker_wheels(const amr_tracker_t *tk, float v, float w);
+
 /* Once per period, before the command of the period is computed: the
  * estimate of the present pose and the prediction of the pose at which the
  * coming command will start to act (docs/equations.md, "Delay
  * compensation"):
- *   prior    e- = plant(e(k-1), u(k-1-d))  the command that drove the last period
+ *   prior    e- = plant(e(k-1), o(k-1))    what drove the last period: the
+ *                 wheel speeds measured by the encoders over it (`odo`), or,
+ *                 with odo NULL, the command sent then, u(k-1-d)
  *   estimate e  = e- + filter (z - e-)     (heading difference wrapped)
  *   predict  p  = plant(... plant(e, u(k-d)) ..., u(k-1))  the d commands in flight
  * with plant = amr_plant_step (Eqs. 3-5) and u the commands this tracker
  * recorded (stopped before the reset). The first measurement after a reset
  * is taken as it is. With delay 0 and filter 1, est = pred = z. On an exact
  * plant without noise, pred is the true pose d periods ahead, so the
- * deadbeat tracker stays deadbeat under the delay. Either output may be
- * NULL. */
-amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured, amr_pose_t *est,
-                              amr_pose_t *pred);
+ * deadbeat tracker stays deadbeat under the delay. The odometry corrects
+ * the prior for a command that was lost (the motors held the previous one
+ * or stopped) or clipped by the motors; the commands still in flight are
+ * integrated as sent (whether they will arrive is not known yet). odo is
+ * only used with filter < 1 (with filter 1 the estimate is z). Either output
+ * may be NULL; AMR_ERR_ARG for a non-finite measurement or odometry. */
+amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
+                              const amr_tracker_sent_t *odo, amr_pose_t *est, amr_pose_t *pred);
 
 /* The wheel command for the coming period, from the pose at which it will
  * act (the measured pose, or amr_tracker_predict's prediction under an

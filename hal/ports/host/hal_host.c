@@ -135,9 +135,16 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
         vr = clampf(vr, f->saturate);
         vl = clampf(vl, f->saturate);
     }
+    float th0 = ctx->pose.theta;
+    /* the wheel encoders: the speeds the motors turned at (after drop,
+     * delay, watchdog and saturation, before the slip on the ground), as
+     * the platform speed and turn rate of the step they would drive */
+    amr_pose_t enc = ctx->pose;
+    amr_plant_step(&enc, vr, vl, ctx->L, ctx->ts);
+    ctx->odo_v = 0.5f * (vr + vl);
+    ctx->odo_w = amr_wrap_pi(enc.theta - th0) / ctx->ts;
     vr *= 1.0f - f->slip;
     vl *= 1.0f - f->slip;
-    float th0 = ctx->pose.theta;
     amr_plant_step(&ctx->pose, vr, vl, ctx->L, ctx->ts);
     ctx->v = 0.5f * (vr + vl);
     ctx->w = amr_wrap_pi(ctx->pose.theta - th0) / ctx->ts;
@@ -189,8 +196,8 @@ amr_err_t hal_pose_get(hal_ctx_t *ctx, hal_pose_t *pose)
     pose->x = p->x;
     pose->y = p->y;
     pose->theta = p->theta;
-    pose->v = ctx->v;
-    pose->w = ctx->w;
+    pose->v = ctx->odo_v; /* odometry (= ctx->v, w without slip) */
+    pose->w = ctx->odo_w;
     return AMR_OK;
 }
 

@@ -9,6 +9,11 @@
  *   drop      a command given to hal_motors_set is lost with probability drop
  *   delay     a command reaches the motors delay ticks after it was given
  *   saturate  each motor is clipped to +-saturate m/s
+ * hal_pose_get's v and w are the odometry of the last period: the speeds
+ * the motors turned at (what wheel encoders measure: after drop, delay,
+ * watchdog and saturation, but not the slip of the wheels on the ground),
+ * as v = (v_r + v_l) / 2 and the turn rate of the plant step they drive.
+ * Without slip they are the plant's own v and w, as on the Cortex-M port.
  * Every random draw comes from the port's own xoshiro128** streams seeded by
  * faults.seed, so a run repeats exactly for a seed.
  *
@@ -47,7 +52,9 @@ typedef struct {
 
 struct hal_ctx {
     amr_pose_t pose;          /* plant state (truth) */
-    float v, w;               /* platform speed and turn rate of the last step */
+    float v, w;               /* platform speed and turn rate of the last step (truth) */
+    float odo_v, odo_w;       /* the same from the wheel encoders (no slip): what
+                                 hal_pose_get reports as v, w */
     hal_wheel_cmd_t cmd;      /* the command the motors hold (after drop/delay) */
     uint64_t cmd_tick;        /* tick at which cmd reached the motors */
     bool cmd_valid;           /* false: stopped (never commanded, stop, or watchdog) */
