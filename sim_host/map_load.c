@@ -665,7 +665,9 @@ static amr_err_t load_pgm(amr_host_map_t *out, const char *yaml_path, const host
     if (rc == AMR_OK) {
         /* Only now, with the sides checked, is the size trusted. */
         size_t bytes = AMR_MAP_BYTES(h.width, h.height);
-        out->storage = calloc(bytes, 1);
+        size_t block_bytes = AMR_MAP_BLOCK_BYTES(h.width, h.height);
+        /* The cells, then their block summary (amr_map_attach_blocks). */
+        out->storage = calloc(bytes + block_bytes, 1);
         if (out->storage == NULL) {
             rc = host_fail(msg, AMR_ERR_CAPACITY, "%s: out of memory for %lu x %lu cells", g.path,
                            (unsigned long)h.width, (unsigned long)h.height);
@@ -673,6 +675,9 @@ static amr_err_t load_pgm(amr_host_map_t *out, const char *yaml_path, const host
             amr_err_t init = amr_map_init(&out->map, (uint16_t)h.width, (uint16_t)h.height,
                                           (float)out->resolution, (float)out->origin[0],
                                           (float)out->origin[1], out->storage, bytes);
+            if (init == AMR_OK) {
+                init = amr_map_attach_blocks(&out->map, out->storage + bytes, block_bytes);
+            }
             if (init != AMR_OK) {
                 rc = host_fail(msg, init == AMR_ERR_CAPACITY ? AMR_ERR_CAPACITY : AMR_ERR_FORMAT,
                                "%s: cannot build a %lu x %lu map with resolution %.9g and origin "

@@ -353,13 +353,19 @@ static amr_err_t map_body(mai_t *r, double resolution, amr_host_map_t *out)
     }
     /* Only now, with both sides checked, is the size trusted. */
     size_t bytes = AMR_MAP_BYTES(w, h);
-    out->storage = calloc(bytes, 1);
+    size_t block_bytes = AMR_MAP_BLOCK_BYTES(w, h);
+    /* The cells, then their block summary (amr_map_attach_blocks), which
+     * amr_map_set keeps up to date as the rows are read. */
+    out->storage = calloc(bytes + block_bytes, 1);
     if (out->storage == NULL) {
         return host_fail(&r->msg, AMR_ERR_CAPACITY, "%s: out of memory for %lu x %lu cells",
                          r->path, (unsigned long)w, (unsigned long)h);
     }
     amr_err_t init = amr_map_init(&out->map, (uint16_t)w, (uint16_t)h, (float)resolution, 0.0f,
                                   0.0f, out->storage, bytes);
+    if (init == AMR_OK) {
+        init = amr_map_attach_blocks(&out->map, out->storage + bytes, block_bytes);
+    }
     if (init != AMR_OK) {
         return host_fail(&r->msg, init == AMR_ERR_CAPACITY ? AMR_ERR_CAPACITY : AMR_ERR_FORMAT,
                          "%s: cannot build a %lu x %lu map with resolution %.9g (%s)", r->path,

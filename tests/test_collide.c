@@ -170,6 +170,144 @@ START_TEST(violation_counts_clearance)
 }
 END_TEST
 
+/* --- the block summary (amr_map_attach_blocks) --- */
+
+#define BW_MAX 131
+static uint8_t g_bbuf[AMR_MAP_BYTES(BW_MAX, BW_MAX)];
+static uint8_t g_blk[AMR_MAP_BLOCK_BYTES(BW_MAX, BW_MAX)];
+
+/* Every block bit against the cells it covers, read cell by cell. */
+static void check_blocks(const amr_map_t *m)
+{
+    uint32_t bw = (uint32_t)AMR_MAP_BLOCKS(m->width), bh = (uint32_t)AMR_MAP_BLOCKS(m->height);
+    for (uint32_t by = 0; by < bh; ++by)
+        for (uint32_t bx = 0; bx < bw; ++bx) {
+            bool any = false;
+            for (uint32_t cy = by * AMR_MAP_BLOCK; cy < (by + 1) * AMR_MAP_BLOCK; ++cy)
+                for (uint32_t cx = bx * AMR_MAP_BLOCK; cx < (bx + 1) * AMR_MAP_BLOCK; ++cx)
+                    if (cx < m->width && cy < m->height) any |= amr_map_occupied(m, (int32_t)cx, (int32_t)cy);
+            uint32_t i = by * bw + bx;
+            ck_assert_msg(((m->blocks[i >> 3] >> (i & 7u)) & 1u) == (any ? 1u : 0u),
+                          "%ux%u map: block (%u, %u) is %d", m->width, m->height, bx, by, !any);
+        }
+}
+
+static void blocks_map(amr_map_t *m, int w, int h, float res, float ox, float oy, double density)
+{
+    ck_assert_int_eq(amr_map_init(m, (uint16_t)w, (uint16_t)h, res, ox, oy, g_bbuf, sizeof g_bbuf), AMR_OK);
+    for (int cy = 0; cy < h; ++cy)
+        for (int cx = 0; cx < w; ++cx)
+            if (urand() < density) amr_map_set(m, cx, cy, true);
+}
+
+START_TEST(block_summary_follows_cells)
+{
+    const int sides[][2] = {{1, 1}, {7, 13}, {8, 8}, {9, 17}, {63, 65}, {64, 1}, {70, 33}, {131, 5}};
+    for (size_t k = 0; k < sizeof sides / sizeof sides[0]; ++k) {
+        amr_map_t m;
+        blocks_map(&m, sides[k][0], sides[k][1], 0.1f, 0.0f, 0.0f, 0.02);
+        ck_assert_int_eq(amr_map_attach_blocks(&m, g_blk, AMR_MAP_BLOCK_BYTES(m.width, m.height) - 1u),
+                         AMR_ERR_CAPACITY);
+        ck_assert_int_eq(amr_map_attach_blocks(&m, NULL, sizeof g_blk), AMR_ERR_ARG);
+        memset(g_blk, 0xA5, sizeof g_blk); /* the summary must not depend on the old bytes */
+        ck_assert_int_eq(amr_map_attach_blocks(&m, g_blk, AMR_MAP_BLOCK_BYTES(m.width, m.height)), AMR_OK);
+        check_blocks(&m);
+        /* amr_map_set, the only writer, keeps it: cells set and cleared
+         * (the last cells of the cut blocks included), out-of-range ignored. */
+        for (int i = 0; i < 400; ++i) {
+            int cx = (int)(urand() * (m.width + 2)) - 1, cy = (int)(urand() * (m.height + 2)) - 1;
+            if (i % 5 == 0) cx = m.width - 1;
+            if (i % 7 == 0) cy = m.height - 1;
+            amr_map_set(&m, cx, cy, urand() < 0.4);
+            if (i % 20 == 0) check_blocks(&m);
+        }
+        for (int cy = 0; cy < m.height; ++cy) /* cleared to empty: every block free */
+            for (int cx = 0; cx < m.width; ++cx) amr_map_set(&m, cx, cy, false);
+        check_blocks(&m);
+    }
+    /* A map in flash: attached once, over the bits as they are. */
+    static const uint8_t rom[2] = {0x00, 0x81}; /* cells 8 and 15 of a 4 x 4 map */
+    amr_map_t r;
+    ck_assert_int_eq(amr_map_init_rom(&r, 4, 4, 1.0f, 0.0f, 0.0f, rom, sizeof rom), AMR_OK);
+    ck_assert_ptr_null(r.blocks);
+    ck_assert_int_eq(amr_map_attach_blocks(&r, g_blk, sizeof g_blk), AMR_OK);
+    check_blocks(&r);
+}
+END_TEST
+
+/* With the summary the checker skips free blocks; its answers must be the
+ * same counts as without it (the same map, the summary detached), on maps
+ * whose sides are not multiples of the block, 8, 32 or 64, near the
+ * borders, at clearance 0 and below the tolerance, for every cap; and the
+ * counts with the summary against the brute-force reference. */
+static void blocks_same_counts(int w, int h, float res, float ox, float oy, double density, int n)
+{
+    amr_map_t m;
+    blocks_map(&m, w, h, res, ox, oy, density);
+    ck_assert_int_eq(amr_map_attach_blocks(&m, g_blk, sizeof g_blk), AMR_OK);
+    amr_map_t plain = m;
+    plain.blocks = NULL;
+    const float cs[5] = {0.0f, 1e-6f, 0.15f, 0.5f, 0.03f};
+    const uint32_t caps[4] = {1, 7, 64, 100000};
+    int nonzero = 0;
+    for (int i = 0; i < n; ++i) {
+        float c = cs[i % 5];
+        float ax = coord(ox, res, w), ay = coord(oy, res, h), bx, by;
+        double kind = urand();
+        if (kind < 0.2) { /* near the right / top border */
+            ax = ox + (float)w * res - c - (float)(urand() * res);
+            bx = urand() < 0.5 ? ax : coord(ox, res, w);
+            by = oy + (float)h * res - c - (float)(urand() * res);
+        } else if (kind < 0.3) { /* near the left / bottom border */
+            ax = ox + c + (float)(urand() * res);
+            ay = oy + c + (float)(urand() * res);
+            bx = coord(ox, res, w);
+            by = urand() < 0.5 ? ay : coord(oy, res, h);
+        } else if (kind < 0.4) { /* a point */
+            bx = ax;
+            by = ay;
+        } else if (kind < 0.6) { /* short */
+            bx = ax + (float)((urand() - 0.5) * 12 * res);
+            by = ay + (float)((urand() - 0.5) * 12 * res);
+        } else {
+            bx = coord(ox, res, w);
+            by = coord(oy, res, h);
+        }
+        uint32_t cap = caps[i % 4];
+        uint32_t got = amr_segment_violations(&m, ax, ay, bx, by, c, cap);
+        uint32_t want = amr_segment_violations(&plain, ax, ay, bx, by, c, cap);
+        ck_assert_msg(got == want, "%dx%d (%.9g, %.9g) -> (%.9g, %.9g) c %.9g cap %u: %u with blocks, %u without",
+                      w, h, ax, ay, bx, by, c, cap, got, want);
+        nonzero += got > 0;
+        if (c > 0.01f && ref_boundary(&m, ax, ay, bx, by) >= c + 1e-5 && i % 8 == 0) {
+            uint32_t lower = 0, upper = 0;
+            for (int cy = 0; cy < h; ++cy)
+                for (int cx = 0; cx < w; ++cx)
+                    if (amr_map_occupied(&m, cx, cy)) {
+                        double d = ref_seg_square(ax, ay, bx, by, ox + cx * (double)res,
+                                                  oy + cy * (double)res, res);
+                        lower += d < c - 1e-5;
+                        upper += d < c + 1e-5;
+                    }
+            uint32_t lo = lower < cap ? lower : cap, hi = upper < cap ? upper : cap;
+            ck_assert_msg(lo <= got && got <= hi, "count %u, reference %u .. %u", got, lower, upper);
+        }
+    }
+    ck_assert_int_gt(nonzero, n / 20);
+    ck_assert_int_gt(n - nonzero, n / 20);
+}
+
+START_TEST(block_summary_same_counts)
+{
+    g_s = 0x5DEECE66Dull;
+    blocks_same_counts(131, 97, 0.05f, 0.0f, 0.0f, 0.01, 6000);
+    blocks_same_counts(65, 33, 0.1f, -1.3f, 2.2f, 0.03, 6000);
+    blocks_same_counts(9, 130, 0.07f, 0.4f, -0.9f, 0.02, 4000);
+    blocks_same_counts(33, 7, 0.37f, 1000.0f, -250.0f, 0.05, 4000);
+    blocks_same_counts(5, 3, 0.2f, 0.0f, 0.0f, 0.2, 2000); /* fewer than 8 bytes */
+}
+END_TEST
+
 static void one_cell_map(amr_map_t *m)
 {
     ck_assert_int_eq(amr_map_init(m, W, H, 1.0f, 0.0f, 0.0f, g_buf, sizeof g_buf), AMR_OK);
@@ -291,7 +429,11 @@ static Suite *collide_suite(void)
     tcase_add_test(tr, random_segments_clearance);
     tcase_add_test(tr, random_segments_zero_clearance);
     tcase_add_test(tr, violation_counts_clearance);
+    tcase_add_test(tr, block_summary_same_counts);
     suite_add_tcase(s, tr);
+    TCase *tb = tcase_create("block_summary");
+    tcase_add_test(tb, block_summary_follows_cells);
+    suite_add_tcase(s, tb);
     TCase *te = tcase_create("edge_cases");
     tcase_add_test(te, edge_touching_allowed_at_zero_clearance);
     tcase_add_test(te, border_counts_as_obstacle_at_zero_clearance);

@@ -147,6 +147,75 @@ static bool disc_inside(const amr_map_t *map, float x, float y, float c)
            y >= c - tol && y <= amr_map_height_m(map) - c + tol;
 }
 
+/* Index of the lowest set bit of w != 0. */
+static uint32_t lowest_bit(uint64_t w)
+{
+#if defined(__GNUC__)
+    return (uint32_t)__builtin_ctzll(w);
+#else
+    uint32_t i = 0;
+    while (!(w & 1u)) {
+        w >>= 1;
+        ++i;
+    }
+    return i;
+#endif
+}
+
+/* Index of the highest set bit of w != 0. */
+static uint32_t highest_bit(uint32_t w)
+{
+#if defined(__GNUC__)
+    return 31u - (uint32_t)__builtin_clz(w);
+#else
+    uint32_t i = 0;
+    while (w >>= 1) {
+        ++i;
+    }
+    return i;
+#endif
+}
+
+/* The occupied blocks of the map's block summary among blocks bx0 .. bx1
+ * (inclusive) of block row by: false when there are none, else the first
+ * and the last of them. */
+static bool blocks_span(const amr_map_t *map, int32_t by, int32_t bx0, int32_t bx1,
+                        int32_t *first, int32_t *last)
+{
+    const uint8_t *b = map->blocks;
+    uint32_t row = (uint32_t)by * (uint32_t)AMR_MAP_BLOCKS(map->width);
+    uint32_t i = row + (uint32_t)bx0, end = row + (uint32_t)bx1;
+    if (end - i < 9u) {
+        /* The common case: at most two bytes of the summary. */
+        uint32_t k = i >> 3, n = end - i + 1u;
+        uint32_t v = (uint32_t)b[k] | ((end >> 3) != k ? (uint32_t)b[k + 1u] << 8 : 0u);
+        v = (v >> (i & 7u)) & ((1u << n) - 1u);
+        if (v == 0u) {
+            return false;
+        }
+        *first = bx0 + (int32_t)lowest_bit(v);
+        *last = bx0 + (int32_t)highest_bit(v);
+        return true;
+    }
+    bool any = false;
+    while (i <= end) {
+        uint32_t byte = (uint32_t)b[i >> 3] >> (i & 7u);
+        if (byte == 0u) {
+            i += 8u - (i & 7u); /* no occupied block in the rest of this byte */
+            continue;
+        }
+        if (byte & 1u) {
+            if (!any) {
+                *first = (int32_t)(i - row);
+                any = true;
+            }
+            *last = (int32_t)(i - row);
+        }
+        ++i;
+    }
+    return any;
+}
+
 /* c <= AMR_COLLIDE_TOL: the edge rule of cell_violates needs every
  * occupied cell of the band, so the band is walked a byte at a time. The
  * endpoints are map-relative metres, inside the map. */
@@ -166,7 +235,37 @@ static uint32_t violations_edge_rule(const amr_map_t *map, float ax, float ay, f
     int32_t iy_lo = floor_i(vmin - cr) - 1, iy_hi = floor_i(vmax + cr);
     if (iy_lo < 0) iy_lo = 0;
     if (iy_hi > (int32_t)map->height - 1) iy_hi = (int32_t)map->height - 1;
+    int32_t group_end = iy_lo - 1; /* last row of the block row being walked */
     for (int32_t iy = iy_lo; iy <= iy_hi; ++iy) {
+        if (iy > group_end && map->blocks != NULL) {
+            /* A new block row: the rows iy .. g1 of it reach at most the
+             * cells of the segment's part with y in [wa, wb] (every row's
+             * part lies inside it, and x along the segment is monotone in
+             * y, in floats too), widened as below. Skip them all when the
+             * blocks over those cells are free. */
+            int32_t g1 = iy | (int32_t)(AMR_MAP_BLOCK - 1u);
+            group_end = g1 < iy_hi ? g1 : iy_hi;
+            float wa = maxf(vmin, (float)iy - cr), wb = minf(vmax, (float)(group_end + 1) + cr);
+            bool skip = wa > wb;
+            if (!skip) {
+                float xa = u0, xb = u1;
+                if (dv != 0.0f) {
+                    xa = u0 + (u1 - u0) * ((wa - v0) / dv);
+                    xb = u0 + (u1 - u0) * ((wb - v0) / dv);
+                }
+                int32_t ix_lo = floor_i(minf(xa, xb) - cr) - 1, ix_hi = floor_i(maxf(xa, xb) + cr);
+                if (ix_lo < 0) ix_lo = 0;
+                if (ix_hi > w - 1) ix_hi = w - 1;
+                int32_t first, last;
+                skip = ix_lo > ix_hi ||
+                       !blocks_span(map, iy >> AMR_MAP_BLOCK_SHIFT, ix_lo >> AMR_MAP_BLOCK_SHIFT,
+                                    ix_hi >> AMR_MAP_BLOCK_SHIFT, &first, &last);
+            }
+            if (skip) {
+                iy = group_end;
+                continue;
+            }
+        }
         /* The part of the segment whose y can reach this row within c. */
         float wa = maxf(vmin, (float)iy - cr), wb = minf(vmax, (float)(iy + 1) + cr);
         if (wa > wb) {
@@ -202,21 +301,6 @@ static uint32_t violations_edge_rule(const amr_map_t *map, float ax, float ay, f
         }
     }
     return count;
-}
-
-/* Index of the lowest set bit of w != 0. */
-static uint32_t lowest_bit(uint64_t w)
-{
-#if defined(__GNUC__)
-    return (uint32_t)__builtin_ctzll(w);
-#else
-    uint32_t i = 0;
-    while (!(w & 1u)) {
-        w >>= 1;
-        ++i;
-    }
-    return i;
-#endif
 }
 
 /* floorf for |v| well inside the int32 range, without a libm call. */
@@ -336,6 +420,7 @@ typedef struct {
     int32_t iy, iy_hi;
     uint32_t row, bit, end;
     float x0, k, klo, khi, xlo, xhi;
+    int32_t cmin, cmax; /* cells cmin .. cmax only (0 .. width - 1, or less) */
 } band_walk_t;
 
 /* The next word of occupied candidate cells (bit j: cell *cx0 + j of row
@@ -345,7 +430,7 @@ static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
 {
     const uint8_t *bits = bw->bits;
     const uint32_t w = bw->w, last = bw->nbytes - 8u;
-    const int32_t wmax = (int32_t)w - 1;
+    const int32_t cmin = bw->cmin, cmax = bw->cmax;
     const float x0 = bw->x0, k = bw->k, klo = bw->klo, khi = bw->khi;
     const float xlo = bw->xlo, xhi = bw->xhi;
     int32_t iy = bw->iy;
@@ -365,11 +450,14 @@ static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
             if (!(lo <= hi)) {
                 continue;
             }
-            /* Cells floor(lo) .. floor(hi) within the map. lo > -1, so
-             * truncation is floor or (for lo in (-1, 0)) cell 0; hi >= lo. */
+            /* Cells floor(lo) .. floor(hi) within cmin .. cmax. lo > -1,
+             * so truncation is floor or (for lo in (-1, 0)) cell 0. */
             int32_t ilo = (int32_t)lo, ihi = (int32_t)hi;
-            ilo = ilo < wmax ? ilo : wmax;
-            ihi = ihi < wmax ? ihi : wmax;
+            ilo = ilo > cmin ? ilo : cmin;
+            ihi = ihi < cmax ? ihi : cmax;
+            if (ilo > ihi) {
+                continue;
+            }
             bit = row + (uint32_t)ilo;
             end = row + (uint32_t)ihi;
         }
@@ -480,6 +568,8 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     bw.x0 = 0.0f;
     bw.klo = -1e30f;
     bw.khi = 1e30f;
+    bw.cmin = 0;
+    bw.cmax = (int32_t)map->width - 1;
     if (dv != 0.0f) {
         float k = du / dv;
         float half_w = rout * len / fabsf(dv) + eps + 1e-6f * (1.0f + fabsf(k)) * mag;
@@ -502,11 +592,54 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     int32_t cx0 = 0, iy = 0;
     uint64_t word;
     const bool small = bw.nbytes < 8u;
-    while ((word = small ? band_next_small(&bw, &cx0, &iy) : band_next(&bw, &cx0, &iy)) != 0u) {
-        count += word_hits(&g, word, cx0, iy, max_count - count);
-        if (count >= max_count) {
-            return count;
+    if (small || map->blocks == NULL) {
+        while ((word = small ? band_next_small(&bw, &cx0, &iy) : band_next(&bw, &cx0, &iy)) != 0u) {
+            count += word_hits(&g, word, cx0, iy, max_count - count);
+            if (count >= max_count) {
+                return count;
+            }
         }
+        return count;
+    }
+    /* With the block summary: a block row at a time. Row iy's candidates
+     * are cells floor(lo(iy)) .. floor(hi(iy)) (band_next), lo and hi
+     * monotone in iy (in floats too: each operation rounds monotonically),
+     * so those of rows g0 .. g1 lie within floor(min(lo(g0), lo(g1))) ..
+     * floor(max(hi(g0), hi(g1))). Rows over free blocks only are skipped;
+     * the others are walked over the span of their occupied blocks. */
+    const float xlo = bw.xlo, xhi = bw.xhi;
+    const int32_t wmax = (int32_t)bw.w - 1;
+    for (int32_t g0 = iy_lo; g0 <= iy_hi;) {
+        int32_t g1 = g0 | (int32_t)(AMR_MAP_BLOCK - 1u);
+        g1 = g1 < iy_hi ? g1 : iy_hi;
+        float xs0 = bw.x0 + bw.k * (float)g0, xs1 = bw.x0 + bw.k * (float)g1;
+        float lo = minf(maxf(xs0 + bw.klo, xlo), maxf(xs1 + bw.klo, xlo));
+        float hi = maxf(minf(xs0 + bw.khi, xhi), minf(xs1 + bw.khi, xhi));
+        int32_t first, last;
+        if (lo <= hi) {
+            int32_t ilo = (int32_t)lo, ihi = (int32_t)hi; /* lo > -1: as in band_next */
+            ilo = ilo < wmax ? ilo : wmax;
+            ihi = ihi < wmax ? ihi : wmax;
+            if (blocks_span(map, g0 >> AMR_MAP_BLOCK_SHIFT, ilo >> AMR_MAP_BLOCK_SHIFT,
+                            ihi >> AMR_MAP_BLOCK_SHIFT, &first, &last)) {
+                /* Only the cells of blocks first .. last. */
+                int32_t cmax = (int32_t)(((uint32_t)last << AMR_MAP_BLOCK_SHIFT) + AMR_MAP_BLOCK - 1u);
+                bw.cmin = (int32_t)((uint32_t)first << AMR_MAP_BLOCK_SHIFT);
+                bw.cmax = cmax < wmax ? cmax : wmax;
+                bw.iy = g0 - 1;
+                bw.iy_hi = g1;
+                bw.row = (uint32_t)(g0 - 1) * bw.w; /* wraps for g0 = 0; += w undoes it */
+                bw.bit = 1;
+                bw.end = 0;
+                while ((word = band_next(&bw, &cx0, &iy)) != 0u) {
+                    count += word_hits(&g, word, cx0, iy, max_count - count);
+                    if (count >= max_count) {
+                        return count;
+                    }
+                }
+            }
+        }
+        g0 = g1 + 1;
     }
     return count;
 }

@@ -18,19 +18,3 @@ void amr_rng_seed(amr_rng_t *rng, uint32_t seed)
         rng->s[0] = 1u; /* the all-zero state is a fixed point */
     }
 }
-
-static uint32_t rotl(uint32_t x, int k) { return (x << k) | (x >> (32 - k)); }
-
-uint32_t amr_rng_u32(amr_rng_t *rng)
-{
-    uint32_t *s = rng->s;
-    uint32_t result = rotl(s[1] * 5u, 7) * 9u;
-    uint32_t t = s[1] << 9;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 11);
-    return result;
-}

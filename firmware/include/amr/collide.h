@@ -7,7 +7,9 @@
  *
  * The check is exact up to float rounding: it enumerates every cell whose
  * square can come within c of the segment (a superset: the capsule's band,
- * a row at a time, occupied cells picked out of 64-bit words of the map),
+ * a row at a time, occupied cells picked out of 64-bit words of the map;
+ * with the map's block summary, amr_map_attach_blocks, a block row at a
+ * time, passing over rows whose candidate cells lie in free blocks only),
  * and decides each occupied one by the exact segment-to-square distance:
  * from closed forms (distance to the line, or to an endpoint, when the
  * whole square projects onto the segment's inside or beyond an end) when

@@ -18,6 +18,17 @@
 /* Bytes a caller must provide for a width x height map. */
 #define AMR_MAP_BYTES(w, h) ((((size_t)(w) * (size_t)(h)) + 7u) / 8u)
 
+/* The optional block summary (amr_map_attach_blocks): one bit per block of
+ * AMR_MAP_BLOCK x AMR_MAP_BLOCK cells, set when any cell of the block is
+ * occupied; blocks row-major from the bottom like the cells, the last
+ * column and row of blocks cut by the map's sides. It lets the collision
+ * checker pass over free blocks without reading their cells. */
+#define AMR_MAP_BLOCK_SHIFT 3u
+#define AMR_MAP_BLOCK (1u << AMR_MAP_BLOCK_SHIFT)
+#define AMR_MAP_BLOCKS(n) (((size_t)(n) + AMR_MAP_BLOCK - 1u) >> AMR_MAP_BLOCK_SHIFT)
+/* Bytes of the block summary of a width x height map (a 256 x 256 map: 128). */
+#define AMR_MAP_BLOCK_BYTES(w, h) AMR_MAP_BYTES(AMR_MAP_BLOCKS(w), AMR_MAP_BLOCKS(h))
+
 typedef struct {
     uint16_t width;      /* cells along x */
     uint16_t height;     /* cells along y */
@@ -26,6 +37,7 @@ typedef struct {
     float origin_y;
     const uint8_t *bits; /* caller-owned, AMR_MAP_BYTES(width, height) bytes */
     uint8_t *wbits;      /* the same bytes, writable; NULL for a map in flash */
+    uint8_t *blocks;     /* caller-owned block summary, or NULL (none) */
 } amr_map_t;
 
 /* Sets up a map of free cells over buf. AMR_ERR_ARG for a zero size, a
@@ -42,6 +54,14 @@ amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
 amr_err_t amr_map_init_rom(amr_map_t *map, uint16_t width, uint16_t height,
                            float resolution, float origin_x, float origin_y,
                            const uint8_t *bits, size_t bytes);
+
+/* Attaches the block summary over buf (caller-owned, RAM) and computes it
+ * from the map's cells; amr_map_set keeps it up to date from then on (it is
+ * the only writer of the cells). Works on read-only maps too (the summary
+ * of a map in flash is built once at start-up). A map without one is
+ * checked in the same way, only slower. AMR_ERR_ARG for NULL,
+ * AMR_ERR_CAPACITY when bytes < AMR_MAP_BLOCK_BYTES(width, height). */
+amr_err_t amr_map_attach_blocks(amr_map_t *map, uint8_t *buf, size_t bytes);
 
 /* Marks one cell. Out-of-range indices, and read-only maps, are ignored. */
 void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied);

@@ -49,6 +49,9 @@ typedef struct {
 static amr_mission_t g_mission;
 static hal_ctx_t g_hal;
 static amr_map_t g_map;
+/* The map's block summary (amr_map_attach_blocks), built at start-up: 128 B
+ * for the largest map linked, 256 x 256 cells. */
+static uint8_t g_map_blocks[AMR_MAP_BLOCK_BYTES(256, 256)];
 
 void board_exit(int code)
 {
@@ -494,7 +497,8 @@ int main(void)
     }
     default_points(&a);
     if (amr_map_init_rom(&g_map, a.rom->width, a.rom->height, a.rom->resolution, a.rom->origin_x,
-                         a.rom->origin_y, a.rom->bits, a.rom->bytes) != AMR_OK) {
+                         a.rom->origin_y, a.rom->bits, a.rom->bytes) != AMR_OK ||
+        amr_map_attach_blocks(&g_map, g_map_blocks, sizeof g_map_blocks) != AMR_OK) {
         board_fault("map");
     }
     return a.run ? do_run(&a) : do_plan(&a);
