@@ -8,7 +8,7 @@ channel (printable ASCII), payload, CRC-16/CCITT-FALSE (LE) of everything
 after the sync.
 This tool reads such a byte stream -- a file QEMU wrote with
 ``-serial file:FILE``, a pipe (``-serial stdio`` | this tool), or a serial
-device -- decodes it with the same rule as the C decoder (a frame is taken
+device (put in raw mode at ``--baud``) -- decodes it with the same rule as the C decoder (a frame is taken
 where a complete frame with a good checksum starts, otherwise one byte is
 skipped), and
 
@@ -31,7 +31,9 @@ from __future__ import annotations
 
 import argparse
 import binascii
+import errno
 import json
+import os
 import struct
 import sys
 from collections import Counter
@@ -131,13 +133,34 @@ class Decoder:
             yield Frame(utime, channel, payload)
 
 
+def set_raw(fd: int, baud: int) -> None:
+    """Raw 8N1 at baud, no flow control or line discipline (a serial device)."""
+    import termios
+    import tty
+    speed = getattr(termios, f"B{baud}", None)
+    if speed is None:
+        raise ValueError(f"{baud} is not a standard line speed")
+    tty.setraw(fd)
+    attrs = termios.tcgetattr(fd)
+    attrs[0] &= ~(termios.IXON | termios.IXOFF | termios.IXANY)
+    attrs[2] = (attrs[2] & ~(termios.CSIZE | termios.PARENB | termios.CSTOPB | termios.CRTSCTS)) \
+        | termios.CS8 | termios.CREAD | termios.CLOCAL
+    attrs[4] = attrs[5] = speed
+    termios.tcsetattr(fd, termios.TCSANOW, attrs)
+
+
 def bridge(stream: BinaryIO, sinks: Sequence[Callable[[Frame], None]], chunk: int = 4096) -> dict:
     """Decode a whole stream into the sinks; returns the summary."""
     channels: Counter[str] = Counter()
     dec = Decoder()
     read = stream.read1 if hasattr(stream, "read1") else stream.read
     while True:
-        data = read(chunk)
+        try:
+            data = read(chunk)
+        except OSError as exc:
+            if exc.errno == errno.EIO:  # a serial line or pty whose other end hung up
+                break
+            raise
         if not data:
             break
         for frame in dec.feed(data):
@@ -158,6 +181,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("input", help="byte stream: a file, a serial device, or '-' for stdin")
     ap.add_argument("--log", metavar="OUT.lcm", help="write an LCM log file")
     ap.add_argument("--lcm-url", metavar="URL", help="republish live on LCM at URL")
+    ap.add_argument("--baud", type=int, default=115200,
+                    help="for a serial device: the line speed (default 115200); the device is "
+                         "put in raw mode (8N1, no flow control, no line editing)")
     args = ap.parse_args(argv)
     sinks: list[Callable[[Frame], None]] = []
     closers: list[Callable[[], None]] = []
@@ -183,10 +209,18 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return 1
             sinks.append(lambda f: lc.publish(f.channel, f.payload))
     try:
-        stream = sys.stdin.buffer if args.input == "-" else open(args.input, "rb")
+        stream = sys.stdin.buffer if args.input == "-" else open(args.input, "rb", buffering=0)
     except OSError as exc:
         print(f"uart_bridge: cannot open '{args.input}': {exc.strerror}", file=sys.stderr)
         return 1
+    if args.input != "-" and os.isatty(stream.fileno()):
+        try:
+            set_raw(stream.fileno(), args.baud)
+        except (OSError, ValueError) as exc:
+            stream.close()
+            print(f"uart_bridge: --baud: cannot set '{args.input}' to raw {args.baud} baud: {exc}",
+                  file=sys.stderr)
+            return 1
     try:
         summary = bridge(stream, sinks)
     finally:

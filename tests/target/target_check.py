@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
@@ -64,11 +65,17 @@ def parse_kv(line: str) -> dict[str, str]:
 
 
 def target_lines(text: str) -> dict[str, str]:
-    """First line of each kind (plan, run, path, insn, budget) of the output."""
+    """Each kind of line (plan, run, insn, budget) of the output; the "path"
+    lines (a long path takes several) joined into one."""
     lines: dict[str, str] = {}
     for ln in text.splitlines():
-        if ln and ln.split()[0] not in lines:
-            lines[ln.split()[0]] = ln
+        if not ln.strip():
+            continue
+        kind = ln.split()[0]
+        if kind == "path" and "path" in lines:
+            lines["path"] += " " + " ".join(ln.split()[1:])
+        elif kind not in lines:
+            lines[kind] = ln
     return lines
 
 
@@ -98,6 +105,8 @@ def check_plan(args: argparse.Namespace, fw: str) -> int:
         return fail(f"target printed no result (exit {rc_t}):\n{out}")
     t = parse_kv(lines["plan"])
     tpath = [tuple(int(c, 16) for c in p.split(",")) for p in lines["path"].split()[1:]]
+    if len(tpath) != int(t["n_points"]):
+        return fail(f"the target printed {len(tpath)} path points of n_points={t['n_points']}")
     h = subprocess.run([args.host_sim, "plan"] + host_args(mapname, kv), capture_output=True,
                        text=True, timeout=args.timeout)
     if h.returncode not in (0, 2):
@@ -124,8 +133,10 @@ def check_plan(args: argparse.Namespace, fw: str) -> int:
     return 0
 
 
-def load_messages(path: str, lcmtypes: str | None) -> list[tuple[str, bytes]]:
-    """(channel, payload with utime zeroed) of every amr_msgs event of a log."""
+def load_messages(path: str, lcmtypes: str | None) -> tuple[list[tuple[str, bytes]], int]:
+    """(channel, payload with utime zeroed) of every amr_msgs event of a log,
+    and the number of events of no amr_msgs type (the host's TRUTH is a
+    state_t, so a healthy log has none)."""
     import lcm
     import amrlog
     msgs = amrlog.import_msgs(lcmtypes)
@@ -134,15 +145,17 @@ def load_messages(path: str, lcmtypes: str | None) -> list[tuple[str, bytes]]:
         cls = getattr(msgs, name)
         types[cls._get_packed_fingerprint()] = cls
     out = []
+    unknown = 0
     for ev in lcm.EventLog(path, "r"):
         cls = types.get(ev.data[:8])
         if cls is None:
+            unknown += 1
             continue
         msg = cls.decode(ev.data)
         if hasattr(msg, "utime"):
             msg.utime = 0
         out.append((ev.channel, msg.encode()))
-    return out
+    return out, unknown
 
 
 def check_run(args: argparse.Namespace, fw: str) -> int:
@@ -157,11 +170,17 @@ def check_run(args: argparse.Namespace, fw: str) -> int:
             # goes to QEMU's stderr)
             cmd = qemu_cmd(args, "run " + fw, "stdio")
             with open(os.path.join(tmp, "console.txt"), "w+", encoding="utf-8") as console:
-                q = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=console)
-                b = subprocess.run(bridge_cmd + ["-", "--log", tlog], stdin=q.stdout,
-                                   capture_output=True, text=True, timeout=args.timeout)
-                q.stdout.close()
-                rc_t = q.wait(timeout=args.timeout)
+                q = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                     stderr=console)
+                try:
+                    b = subprocess.run(bridge_cmd + ["-", "--log", tlog], stdin=q.stdout,
+                                       capture_output=True, text=True, timeout=args.timeout)
+                    q.stdout.close()
+                    rc_t = q.wait(timeout=args.timeout)
+                finally:
+                    if q.poll() is None:
+                        q.kill()
+                        q.wait()
                 console.seek(0)
                 out = console.read()
         else:
@@ -194,8 +213,15 @@ def check_run(args: argparse.Namespace, fw: str) -> int:
             return fail(f"ticks: target {t['ticks']}, host {hj['ticks']}")
         if int(t["final_error"], 16) != f32_bits(hj["final_error"]):
             return fail(f"final_error: target {t['final_error']}, host {hj['final_error']}")
-        tm = load_messages(tlog, args.lcmtypes)
-        hm = [m for m in load_messages(hlog, args.lcmtypes) if not m[0].endswith("/TRUTH")]
+        if bridge["frames"] != int(t["frames"]):
+            return fail(f"the bridge decoded {bridge['frames']} frames, the target sent {t['frames']}")
+        tm, t_unknown = load_messages(tlog, args.lcmtypes)
+        hm, h_unknown = load_messages(hlog, args.lcmtypes)
+        hm = [m for m in hm if not m[0].endswith("/TRUTH")]
+    if t_unknown or h_unknown:
+        return fail(f"events of unknown type: {t_unknown} from the target, {h_unknown} from the host")
+    if not tm or len(tm) != int(t["frames"]):
+        return fail(f"{len(tm)} messages decoded from the target's {t['frames']} frames")
     if len(tm) != len(hm):
         from collections import Counter
         return fail(f"{len(tm)} messages from the target, {len(hm)} from the host: "
@@ -238,6 +264,28 @@ def check_errors(args: argparse.Namespace) -> int:
 def check_noheap(args: argparse.Namespace) -> int:
     nm = subprocess.run([args.nm, "-C", args.elf], capture_output=True, text=True, check=True)
     syms = {ln.split()[-1] for ln in nm.stdout.splitlines() if ln.strip()}
+    # a stripped or empty image would pass vacuously
+    missing = sorted({"Reset_Handler", "main", "amr_plan", "amr_mission_step"} - syms)
+    if missing:
+        return fail(f"{args.elf} lacks the symbols {missing}: not the firmware image, or stripped")
+    # and the linker's map: no byte of an allocator or stdio object of the C
+    # library in the image (the generated LCM decoders reference malloc, so
+    # the archive members are loaded, but --gc-sections must drop all of them)
+    link_map = os.path.splitext(args.elf)[0] + ".map"
+    if not os.path.isfile(link_map):
+        return fail(f"{link_map}: no link map beside the image")
+    with open(link_map, encoding="utf-8", errors="replace") as f:
+        text = f.read()
+    layout = text[text.find("Linker script and memory map"):]
+    kept = set()
+    for m in re.finditer(r"0x[0-9a-f]+\s+0x([0-9a-f]+)\s+\S*lib_a-(\w+)\.o", layout):
+        if int(m.group(1), 16) > 0 and re.search(r"malloc|sbrk|free|printf|stdio|fopen|findfp|impure",
+                                                 m.group(2)):
+            kept.add(m.group(2))
+    if "Linker script and memory map" not in text:
+        return fail(f"{link_map}: not a GNU ld map")
+    if kept:
+        return fail(f"{link_map}: the image holds code or data of {sorted(kept)}")
     banned = sorted(s for s in syms if s in {"malloc", "_malloc_r", "free", "_free_r", "calloc",
                                                "realloc", "_sbrk", "_sbrk_r", "printf", "puts",
                                                "fopen", "_impure_ptr", "__sinit"})

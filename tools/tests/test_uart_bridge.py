@@ -132,3 +132,37 @@ def test_cli_errors(tmp_path) -> None:
     assert p.returncode == 2 and json.loads(p.stdout)["frames"] == 0
     p = subprocess.run([sys.executable, TOOL, "-"], input=ub.encode(1, "A", b"x"), capture_output=True)
     assert p.returncode == 0 and json.loads(p.stdout)["frames"] == 1
+
+
+def test_serial_device_is_read_raw(tmp_path) -> None:
+    """Bytes a cooked tty would change (CR, XON/XOFF, ^C) arrive intact from a pty."""
+    import pty
+    import time
+    master, slave = pty.openpty()
+    name = os.ttyname(slave)
+    os.close(slave)
+    p = subprocess.Popen([sys.executable, TOOL, name, "--baud", "115200"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(1.0)  # the bridge opens the device and makes it raw
+        frames = [ub.encode(i, "AMR0/STATE", bytes([0x0D, 0x11, 0x13, 0x03, 0x0A, 0x7F, i])) for i in range(5)]
+        os.write(master, b"".join(frames))
+        time.sleep(0.5)
+    finally:
+        os.close(master)  # hang up: the bridge sees the end of the stream
+        out, err = p.communicate(timeout=20)
+    assert p.returncode == 0, err
+    assert json.loads(out)["frames"] == 5 and json.loads(out)["crc_errors"] == 0
+
+
+def test_bad_baud(tmp_path) -> None:
+    import pty
+    master, slave = pty.openpty()
+    name = os.ttyname(slave)
+    try:
+        p = subprocess.run([sys.executable, TOOL, name, "--baud", "12345"], capture_output=True, text=True,
+                           timeout=20)
+    finally:
+        os.close(master)
+        os.close(slave)
+    assert p.returncode == 1 and "--baud" in p.stderr and len(p.stderr.strip().splitlines()) == 1

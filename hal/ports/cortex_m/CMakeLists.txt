@@ -32,7 +32,8 @@ function(amr_firmware_image name script)
   target_link_libraries(${name} PRIVATE amr_core amr_msgs)
   target_link_options(${name} PRIVATE
     -T${CMAKE_CURRENT_SOURCE_DIR}/${script} -L${CMAKE_CURRENT_SOURCE_DIR}
-    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map -Wl,--print-memory-usage)
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/${name}.map -Wl,--print-memory-usage
+    -Wl,--orphan-handling=error)
 endfunction()
 
 amr_firmware_image(amr_fw mps2_an386.ld)

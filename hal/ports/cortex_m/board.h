@@ -17,6 +17,8 @@
 #define SYST_CSR REG32(0xE000E010u)   /* SysTick control and status */
 #define SYST_RVR REG32(0xE000E014u)   /* reload value (24 bits) */
 #define SYST_CVR REG32(0xE000E018u)   /* current value, counts down */
+#define SCB_ICSR REG32(0xE000ED04u)   /* interrupt control and state */
+#define SCB_ICSR_PENDSTSET (1u << 26) /* SysTick exception pending */
 #define SYST_CSR_ENABLE 0x1u
 #define SYST_CSR_TICKINT 0x2u
 #define SYST_CSR_CLKSOURCE 0x4u

@@ -73,23 +73,31 @@ void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta)
     ctx->pose.theta = amr_wrap_pi(theta);
 }
 
-/* The period count and the cycles into the period, read consistently: a
- * wrap between the two reads shows as a changed count and is read again. */
-static void systick_read(uint32_t *periods, uint32_t *into)
+/* The period count and the cycles into the period, read consistently.
+ * SysTick counts RVR .. 1, 0, RVR, ...: its exception becomes pending as the
+ * counter reaches 0, which is therefore the first cycle of the next period.
+ * Until the handler has run (pending), a count that has reached 0 or
+ * reloaded (the upper half) belongs to the next period. A handler that runs
+ * between the reads changes the count and the reads are repeated. */
+static void systick_read(uint32_t period, uint32_t *periods, uint32_t *into)
 {
-    uint32_t p, v;
+    uint32_t p, v, pend;
     do {
         p = g_systick_periods;
         v = SYST_CVR;
+        pend = SCB_ICSR & SCB_ICSR_PENDSTSET;
     } while (p != g_systick_periods);
+    if (pend != 0u && (v == 0u || v > period / 2u)) {
+        ++p;
+    }
     *periods = p;
-    *into = SYST_RVR - v;
+    *into = v == 0u ? 0u : period - v;
 }
 
 uint64_t hal_cm_cycles(const hal_ctx_t *ctx)
 {
     uint32_t p, into;
-    systick_read(&p, &into);
+    systick_read(ctx->period_cycles, &p, &into);
     return (uint64_t)p * ctx->period_cycles + into;
 }
 
@@ -97,7 +105,7 @@ uint64_t hal_time_us(hal_ctx_t *ctx)
 {
     /* in 32-bit parts: no 64-bit division in the control step */
     uint32_t p, into;
-    systick_read(&p, &into);
+    systick_read(ctx->period_cycles, &p, &into);
     return (uint64_t)p * (ctx->period_cycles / BOARD_CPU_MHZ) + into / BOARD_CPU_MHZ;
 }
 
@@ -133,20 +141,26 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
      * the WFI run with interrupts masked: a SysTick that comes between them
      * stays pending and wakes the WFI at once (instead of being taken
      * before the WFI, which would then sleep a whole period more); it is
-     * taken when interrupts are unmasked again. */
+     * taken when interrupts are unmasked again. The counts are compared
+     * by their difference, which stays right when they wrap. */
+    uint32_t primask;
+    __asm__ volatile("mrs %0, primask" : "=r"(primask));
+    if (primask != 0u) {
+        return AMR_ERR_STATE; /* with interrupts masked the period never ends */
+    }
     for (;;) {
         __asm__ volatile("cpsid i" ::: "memory");
-        if (g_systick_periods > ctx->ticks) {
-            __asm__ volatile("cpsie i" ::: "memory");
+        if ((int32_t)(g_systick_periods - ctx->ticks) > 0) {
             break;
         }
         __asm__ volatile("dsb\n\twfi" ::: "memory");
         __asm__ volatile("cpsie i\n\tisb" ::: "memory");
     }
+    __asm__ volatile("cpsie i\n\tisb" ::: "memory");
     /* the plant runs every period that has passed, so a firmware that
      * overran its period sees the robot where it would be */
     plant_period(ctx);
-    while (g_systick_periods > ctx->ticks && ctx->ticks < ctx->max_ticks) {
+    while ((int32_t)(g_systick_periods - ctx->ticks) > 0 && ctx->ticks < ctx->max_ticks) {
         ctx->overruns++;
         plant_period(ctx);
     }

@@ -1,8 +1,9 @@
 /* Link layout for QEMU's mps2-an386 (DESIGN.md 7): code at 0x00000000,
  * RAM at 0x20000000, 4 MiB each on the board. The firmware is held to a
  * real chip's budget instead: 128 KiB of flash, 64 KiB of RAM for .data +
- * .bss, and a separate stack region below the top of RAM; the link fails
- * when an image does not fit. */
+ * .bss, and a separate stack region at the bottom of RAM (sections.ld: an
+ * overflow faults below 0x20000000 instead of overwriting .bss); the link
+ * fails when an image does not fit. */
 MEMORY
 {
     FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M

@@ -11,6 +11,7 @@ SECTIONS
     .text :
     {
         *(.text .text.*)
+        *(.glue_7 .glue_7t .vfp11_veneer .v4_bx .iplt)  /* linker stubs (empty on Thumb-2) */
         *(.rodata .rodata.*)
         . = ALIGN(4);
         __init_array_start = .;
@@ -20,10 +21,30 @@ SECTIONS
         . = ALIGN(4);
     } > FLASH
 
+    .rel.dyn :
+    {
+        *(.rel.iplt)
+    } > FLASH
+
+    .ARM.extab :
+    {
+        *(.ARM.extab* .gnu.linkonce.armextab.*)
+    } > FLASH
+
     .ARM.exidx :
     {
         *(.ARM.exidx* .gnu.linkonce.armexidx.*)
     } > FLASH
+
+    /* The stack first, at the bottom of RAM: it grows down, so an overflow
+     * runs off the start of RAM and faults instead of overwriting .bss. */
+    .stack (NOLOAD) : ALIGN(8)
+    {
+        _sstack = .;
+        . = . + AMR_STACK_SIZE;
+        . = ALIGN(8);
+        _estack = .;
+    } > RAM
 
     _sidata = LOADADDR(.data);
 
@@ -31,6 +52,7 @@ SECTIONS
     {
         _sdata = .;
         *(.data .data.*)
+        *(.igot.plt)
         . = ALIGN(4);
         _edata = .;
     } > RAM AT > FLASH
@@ -46,16 +68,17 @@ SECTIONS
         _ebss = .;
     } > RAM
 
-    .stack (NOLOAD) : ALIGN(8)
-    {
-        _sstack = .;
-        . = . + AMR_STACK_SIZE;
-        . = ALIGN(8);
-        _estack = .;
-    } > RAM
 
-    /DISCARD/ :
-    {
-        *(.ARM.attributes.discard)
-    }
+    /* debugging and attribute sections stay in the ELF file, outside the image */
+    .ARM.attributes 0 : { *(.ARM.attributes) }
+    .comment 0 : { *(.comment) }
+    .debug_info 0 : { *(.debug_info .gnu.linkonce.wi.*) }
+    .debug_abbrev 0 : { *(.debug_abbrev) }
+    .debug_line 0 : { *(.debug_line .debug_line.* .debug_line_end) }
+    .debug_str 0 : { *(.debug_str) }
+    .debug_aranges 0 : { *(.debug_aranges) }
+    .debug_rnglists 0 : { *(.debug_rnglists) }
+    .debug_loclists 0 : { *(.debug_loclists) }
+    .debug_frame 0 : { *(.debug_frame) }
+    .debug_line_str 0 : { *(.debug_line_str) }
 }

@@ -319,18 +319,23 @@ static void kv_str(sh_line_t *l, const char *k, const char *v)
     sh_line_str(l, v);
 }
 
+/* The path on as many "path" lines as it needs (16 points a line, well
+ * inside the line buffer). */
 static void print_path(const amr_plan_result_t *r)
 {
     sh_line_t l;
-    sh_line_init(&l);
-    sh_line_str(&l, "path");
-    for (uint32_t i = 0; i < r->n_points; ++i) {
-        sh_line_str(&l, " ");
-        sh_line_f32(&l, r->path[2 * i]);
-        sh_line_str(&l, ",");
-        sh_line_f32(&l, r->path[2 * i + 1]);
-    }
-    sh_line_flush(&l);
+    uint32_t i = 0;
+    do {
+        sh_line_init(&l);
+        sh_line_str(&l, "path");
+        for (uint32_t k = 0; k < 16u && i < r->n_points; ++k, ++i) {
+            sh_line_str(&l, " ");
+            sh_line_f32(&l, r->path[2 * i]);
+            sh_line_str(&l, ",");
+            sh_line_f32(&l, r->path[2 * i + 1]);
+        }
+        sh_line_flush(&l);
+    } while (i < r->n_points);
 }
 
 static void print_budget(void)
@@ -485,11 +490,12 @@ static int do_run(const fw_args_t *a)
 
 int main(void)
 {
-    static char line[256];
+    /* QEMU's command line is the kernel's path and the -append string */
+    static char line[1024];
     fw_args_t a;
     int n = sh_cmdline(line, sizeof line);
     if (n < 0) {
-        line[0] = '\0';
+        return usage("command line missing or longer than 1023 bytes", NULL, 0);
     }
     int rc = parse_args(line, &a);
     if (rc != 0) {
