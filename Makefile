@@ -10,6 +10,7 @@
 #   make quality  default planner (and the paper's five) vs the exact optimum
 #                 on generated maps (docs/planner_quality*.md)
 #   make results  the paper's Tables 3-8 beside our runs (docs/results.md)
+#   make robustness  Case A under plant faults (docs/robustness.md)
 #   make target   the Cortex-M4F firmware images (build/cortex-m4)
 #   make test-target  the images under QEMU mps2-an386 against the host
 #   make target-report  flash, RAM, stack, instructions (docs/target_budget.md)
@@ -29,7 +30,7 @@ APT_PACKAGES := build-essential cmake ninja-build pkg-config check libyaml-dev c
                 python3-venv
 SUDO         := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps venv configure build test test-asan test-fuzz fuzz fuzz-build demo quality results clean distclean
+.PHONY: all deps venv configure build test test-asan test-fuzz fuzz fuzz-build demo quality results robustness clean distclean
 
 all: build
 
@@ -164,6 +165,10 @@ quality: build
 
 results: build
 	$(PY) tools/make_results.py --amr-sim $(AMR_SIM) --out docs/results.md
+
+# Case A under each plant fault, 20 seeds (docs/robustness.md, about 1 min).
+robustness: build
+	PYTHONPATH=$(abspath $(BUILD))/lcmtypes $(PY) tools/robustness.py --sim $(AMR_SIM) --out docs/robustness.md
 
 # Core performance (tools/bench_core.py -> docs/performance_core.md): Case A
 # per algorithm (process and plan times, callgrind instruction counts) and

@@ -15,7 +15,7 @@ and independently the true driven path (AMR0/TRUTH, read from the run's LCM
 log with the lcm bindings via amrlog.py) checked with refpath.check_path at
 the clearance. Writes a Markdown table.
 
-Run: PYTHONPATH=build/host-release/lcmtypes .venv/bin/python tools/robustness.py
+Run: make robustness (or PYTHONPATH=build/host-release/lcmtypes .venv/bin/python tools/robustness.py)
 """
 from __future__ import annotations
 
@@ -307,8 +307,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error("--seeds: must be >= 1")
     rows = evaluate(a.sim, a.seeds, a.tolerance, FAULTS)
     more = evaluate(a.sim, a.seeds, a.tolerance, MORE)
-    cmd = ("PYTHONPATH=build/host-release/lcmtypes .venv/bin/python tools/robustness.py"
-           + ("" if a.seeds == 20 else f" --seeds {a.seeds}"))
+    cmd = ("make robustness" if a.seeds == 20 else
+           "PYTHONPATH=build/host-release/lcmtypes .venv/bin/python tools/robustness.py"
+           f" --seeds {a.seeds}")
     text = markdown(rows, more, a.seeds, a.tolerance, cmd)
     if a.out == "-":
         sys.stdout.write(text)
