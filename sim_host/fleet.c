@@ -534,7 +534,7 @@ int cmd_fleet(int argc, char **argv)
         if (have_robot) {
             fleet_robot_t *me = robot_by_id(f, (int32_t)robot_only);
             if (k > 0) {
-                sync_remote(f, me, (uint64_t)(k - 1u) * (uint64_t)(TS * 1e6f + 0.5f), peer_timeout,
+                sync_remote(f, me, (uint64_t)(k - 1u) * (uint64_t)(TS * 1e6f + 0.5f), (double)peer_timeout,
                             last_state, last_len, my_state_ch);
             }
         } else {

@@ -666,8 +666,10 @@ static amr_err_t load_pgm(amr_host_map_t *out, const char *yaml_path, const host
         /* Only now, with the sides checked, is the size trusted. */
         size_t bytes = AMR_MAP_BYTES(h.width, h.height);
         size_t block_bytes = AMR_MAP_BLOCK_BYTES(h.width, h.height);
-        /* The cells, then their block summary (amr_map_attach_blocks). */
-        out->storage = calloc(bytes + block_bytes, 1);
+        /* The cells, their block summary (amr_map_attach_blocks), then
+         * their clearance field (amr_map_attach_field, once the cells are
+         * read). */
+        out->storage = calloc(bytes + block_bytes + AMR_MAP_FIELD_BYTES(h.width, h.height), 1);
         if (out->storage == NULL) {
             rc = host_fail(msg, AMR_ERR_CAPACITY, "%s: out of memory for %lu x %lu cells", g.path,
                            (unsigned long)h.width, (unsigned long)h.height);
@@ -695,6 +697,11 @@ static amr_err_t load_pgm(amr_host_map_t *out, const char *yaml_path, const host
         k.free_thresh = out->free_thresh;
         k.maxval = h.maxval;
         rc = h.ascii ? read_raster_ascii(&g, &out->map, &k) : read_raster_binary(&g, &out->map, &k);
+    }
+    if (rc == AMR_OK) { /* cannot fail: the buffer is the size asked for */
+        size_t at = AMR_MAP_BYTES(h.width, h.height) + AMR_MAP_BLOCK_BYTES(h.width, h.height);
+        rc = amr_map_attach_field(&out->map, out->storage + at,
+                                  AMR_MAP_FIELD_BYTES(h.width, h.height));
     }
     fclose(g.fp);
     return rc;

@@ -354,9 +354,11 @@ static amr_err_t map_body(mai_t *r, double resolution, amr_host_map_t *out)
     /* Only now, with both sides checked, is the size trusted. */
     size_t bytes = AMR_MAP_BYTES(w, h);
     size_t block_bytes = AMR_MAP_BLOCK_BYTES(w, h);
+    size_t field_bytes = AMR_MAP_FIELD_BYTES(w, h);
     /* The cells, then their block summary (amr_map_attach_blocks), which
-     * amr_map_set keeps up to date as the rows are read. */
-    out->storage = calloc(bytes + block_bytes, 1);
+     * amr_map_set keeps up to date as the rows are read, then their
+     * clearance field (amr_map_attach_field, built once the rows are read). */
+    out->storage = calloc(bytes + block_bytes + field_bytes, 1);
     if (out->storage == NULL) {
         return host_fail(&r->msg, AMR_ERR_CAPACITY, "%s: out of memory for %lu x %lu cells",
                          r->path, (unsigned long)w, (unsigned long)h);
@@ -371,7 +373,11 @@ static amr_err_t map_body(mai_t *r, double resolution, amr_host_map_t *out)
                          "%s: cannot build a %lu x %lu map with resolution %.9g (%s)", r->path,
                          (unsigned long)w, (unsigned long)h, resolution, amr_err_str(init));
     }
-    return read_rows(r, &out->map);
+    rc = read_rows(r, &out->map);
+    if (rc == AMR_OK) { /* cannot fail: the buffer is the size asked for */
+        rc = amr_map_attach_field(&out->map, out->storage + bytes + block_bytes, field_bytes);
+    }
+    return rc;
 }
 
 amr_err_t amr_movingai_map_load(const char *path, double resolution, amr_host_map_t *out,

@@ -8,6 +8,7 @@
  * clear by more than 1e-5 m. */
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "amr/collide.h"
@@ -421,6 +422,204 @@ START_TEST(box_distance_function)
 }
 END_TEST
 
+/* --- the clearance field (amr_map_attach_field) --- */
+
+static uint8_t g_fld[AMR_MAP_FIELD_BYTES(BW_MAX, BW_MAX)];
+
+/* Every value of the field against its definition, computed cell by cell
+ * from every occupied cell: min(CAP, min over occupied o of max(|dx|,
+ * |dy|)). */
+static void check_field(const amr_map_t *m)
+{
+    int w = m->width, h = m->height;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int want = (int)AMR_MAP_FIELD_CAP;
+            for (int oy = 0; oy < h; ++oy)
+                for (int ox = 0; ox < w; ++ox)
+                    if (amr_map_occupied(m, ox, oy)) {
+                        int dx = abs(ox - x), dy = abs(oy - y);
+                        int d = dx > dy ? dx : dy;
+                        if (d < want) want = d;
+                    }
+            ck_assert_msg(m->field[(size_t)y * (size_t)w + (size_t)x] == want,
+                          "%dx%d map: field at (%d, %d) is %d, not %d", w, h, x, y,
+                          m->field[(size_t)y * (size_t)w + (size_t)x], want);
+        }
+}
+
+START_TEST(clearance_field_follows_cells)
+{
+    g_s = 0x6A09E667F3BCC909ull;
+    const int sides[][2] = {{1, 1}, {7, 13}, {8, 8}, {9, 17}, {63, 65}, {70, 33}, {131, 5}, {100, 90}};
+    const double dens[] = {0.05, 0.1, 0.02, 0.08, 0.01, 0.015, 0.03, 0.002};
+    for (size_t k = 0; k < sizeof sides / sizeof sides[0]; ++k) {
+        amr_map_t m;
+        blocks_map(&m, sides[k][0], sides[k][1], 0.05f, 0.0f, 0.0f, dens[k]);
+        ck_assert_ptr_null(m.field);
+        ck_assert_int_eq(amr_map_attach_field(&m, g_fld, AMR_MAP_FIELD_BYTES(m.width, m.height) - 1u),
+                         AMR_ERR_CAPACITY);
+        ck_assert_int_eq(amr_map_attach_field(&m, NULL, sizeof g_fld), AMR_ERR_ARG);
+        ck_assert_int_eq(amr_map_attach_field(NULL, g_fld, sizeof g_fld), AMR_ERR_ARG);
+        memset(g_fld, 0x5A, sizeof g_fld); /* the field must not depend on the old bytes */
+        ck_assert_int_eq(amr_map_attach_field(&m, g_fld, AMR_MAP_FIELD_BYTES(m.width, m.height)), AMR_OK);
+        check_field(&m);
+        /* amr_map_set keeps it exact: cells set and cleared, in clusters
+         * (so that a cleared cell was the nearest of many), on the borders,
+         * repeated (no change) and out of range (ignored). */
+        int hx = (int)(urand() * m.width), hy = (int)(urand() * m.height);
+        for (int i = 0; i < 240; ++i) {
+            int cx, cy;
+            if (i % 3 == 0) {
+                cx = hx + (int)(urand() * 5) - 2;
+                cy = hy + (int)(urand() * 5) - 2;
+            } else {
+                cx = (int)(urand() * (m.width + 2)) - 1;
+                cy = (int)(urand() * (m.height + 2)) - 1;
+            }
+            if (i % 11 == 0) cx = m.width - 1;
+            if (i % 13 == 0) cy = 0;
+            amr_map_set(&m, cx, cy, urand() < 0.5);
+            if (i % 24 == 0) check_field(&m);
+        }
+        check_field(&m);
+        for (int cy = 0; cy < m.height; ++cy) /* cleared to empty: the cap everywhere */
+            for (int cx = 0; cx < m.width; ++cx) amr_map_set(&m, cx, cy, false);
+        check_field(&m);
+        amr_map_set(&m, m.width / 2, m.height / 2, true); /* one cell again */
+        check_field(&m);
+    }
+    /* A map in flash: built once, over the bits as they are. */
+    static const uint8_t rom[2] = {0x00, 0x81}; /* cells 8 and 15 of a 4 x 4 map */
+    amr_map_t r;
+    ck_assert_int_eq(amr_map_init_rom(&r, 4, 4, 1.0f, 0.0f, 0.0f, rom, sizeof rom), AMR_OK);
+    ck_assert_ptr_null(r.field);
+    ck_assert_int_eq(amr_map_attach_field(&r, g_fld, sizeof g_fld), AMR_OK);
+    check_field(&r);
+}
+END_TEST
+
+/* A segment for the field tests: often parallel to or near the map's
+ * walls, near the borders, points, short and long ones. */
+static void field_segment(int w, int h, float res, float ox, float oy, float c, float *ax,
+                          float *ay, float *bx, float *by)
+{
+    double kind = urand();
+    *ax = coord(ox, res, w);
+    *ay = coord(oy, res, h);
+    if (kind < 0.15) { /* near the right / top border */
+        *ax = ox + (float)w * res - c - (float)(urand() * res);
+        *bx = urand() < 0.5 ? *ax : coord(ox, res, w);
+        *by = oy + (float)h * res - c - (float)(urand() * res);
+    } else if (kind < 0.25) { /* near the left / bottom border */
+        *ax = ox + c + (float)(urand() * res);
+        *ay = oy + c + (float)(urand() * res);
+        *bx = coord(ox, res, w);
+        *by = urand() < 0.5 ? *ay : coord(oy, res, h);
+    } else if (kind < 0.32) { /* a point */
+        *bx = *ax;
+        *by = *ay;
+    } else if (kind < 0.5) { /* short */
+        *bx = *ax + (float)((urand() - 0.5) * 12 * res);
+        *by = *ay + (float)((urand() - 0.5) * 12 * res);
+    } else if (kind < 0.65) { /* axis aligned, along rows or columns of walls */
+        *bx = urand() < 0.5 ? *ax : coord(ox, res, w);
+        *by = *bx == *ax ? coord(oy, res, h) : *ay;
+    } else {
+        *bx = coord(ox, res, w);
+        *by = coord(oy, res, h);
+    }
+}
+
+/* The field only skips work: the counts with it (and the block summary)
+ * are those without either, for every clearance (0, below the tolerance,
+ * the scenarios' 0.15, large) and cap, on maps with walls and scattered
+ * cells, and again after random sets and clears; and against the
+ * brute-force reference. */
+static void field_same_counts(int w, int h, float res, float ox, float oy, double density, int n)
+{
+    amr_map_t m;
+    blocks_map(&m, w, h, res, ox, oy, density);
+    for (int cx = w / 4; cx < w - 2; ++cx) amr_map_set(&m, cx, h / 2, true); /* a wall */
+    for (int cy = 1; cy < h / 3; ++cy) amr_map_set(&m, w / 3, cy, true);
+    ck_assert_int_eq(amr_map_attach_blocks(&m, g_blk, sizeof g_blk), AMR_OK);
+    ck_assert_int_eq(amr_map_attach_field(&m, g_fld, sizeof g_fld), AMR_OK);
+    const float cs[6] = {0.0f, 1e-6f, 0.15f, 0.5f, 0.03f, 3.7f * res};
+    const uint32_t caps[4] = {1, 7, 64, 100000};
+    int nonzero = 0, zero = 0;
+    for (int i = 0; i < n; ++i) {
+        if (i % 50 == 49) { /* the map changes: a few cells set and cleared */
+            for (int k = 0; k < 6; ++k) {
+                int cx = (int)(urand() * w), cy = (int)(urand() * h);
+                amr_map_set(&m, cx, cy, k % 2 == 0);
+                amr_map_set(&m, cx + 1, cy, k % 2 == 0);
+            }
+            amr_map_set(&m, (int)(urand() * w), h / 2, false); /* a door in the wall */
+        }
+        amr_map_t plain = m;
+        plain.blocks = NULL;
+        plain.field = NULL;
+        amr_map_t blocks_only = m;
+        blocks_only.field = NULL;
+        float c = cs[i % 6], ax, ay, bx, by;
+        field_segment(w, h, res, ox, oy, c, &ax, &ay, &bx, &by);
+        uint32_t cap = caps[i % 4];
+        uint32_t got = amr_segment_violations(&m, ax, ay, bx, by, c, cap);
+        uint32_t want = amr_segment_violations(&plain, ax, ay, bx, by, c, cap);
+        uint32_t blk = amr_segment_violations(&blocks_only, ax, ay, bx, by, c, cap);
+        ck_assert_msg(got == want && blk == want,
+                      "%dx%d (%.9g, %.9g) -> (%.9g, %.9g) c %.9g cap %u: %u with the field, %u "
+                      "without, %u with the blocks only", w, h, ax, ay, bx, by, c, cap, got, want, blk);
+        nonzero += got > 0;
+        zero += got == 0;
+        if (c > 0.01f && ref_boundary(&m, ax, ay, bx, by) >= c + 1e-5 && i % 8 == 0) {
+            uint32_t lower = 0, upper = 0;
+            for (int cy = 0; cy < h; ++cy)
+                for (int cx = 0; cx < w; ++cx)
+                    if (amr_map_occupied(&m, cx, cy)) {
+                        double d = ref_seg_square(ax, ay, bx, by, ox + cx * (double)res,
+                                                  oy + cy * (double)res, res);
+                        lower += d < c - 1e-5;
+                        upper += d < c + 1e-5;
+                    }
+            uint32_t lo = lower < cap ? lower : cap, hi = upper < cap ? upper : cap;
+            ck_assert_msg(lo <= got && got <= hi, "count %u, reference %u .. %u", got, lower, upper);
+        }
+    }
+    ck_assert_int_gt(nonzero, n / 20);
+    ck_assert_int_gt(zero, n / 20);
+}
+
+START_TEST(clearance_field_same_counts)
+{
+    g_s = 0xBB67AE8584CAA73Bull;
+    field_same_counts(120, 131, 0.05f, 0.0f, 0.0f, 0.004, 3000);
+    field_same_counts(131, 47, 0.1f, -3.1f, 2.7f, 0.01, 2000);
+    field_same_counts(33, 9, 0.37f, 1.3f, -0.4f, 0.03, 1500);
+    field_same_counts(5, 131, 0.05f, 1000.0f, -250.0f, 0.02, 1000); /* far from the origin */
+    field_same_counts(1, 1, 0.5f, 0.0f, 0.0f, 0.0, 200);
+    field_same_counts(7, 3, 0.05f, 0.0f, 0.0f, 0.1, 400); /* fewer than 8 bytes */
+}
+END_TEST
+
+/* The early answer is taken: a field that (wrongly) says every cell is far
+ * from everything makes a segment through an occupied cell free, so the
+ * field is really consulted (and only on the host's say-so: attached). */
+START_TEST(clearance_field_is_used)
+{
+    amr_map_t m;
+    ck_assert_int_eq(amr_map_init(&m, 64, 64, 0.05f, 0.0f, 0.0f, g_bbuf, sizeof g_bbuf), AMR_OK);
+    amr_map_set(&m, 32, 32, true);
+    ck_assert_int_eq(amr_map_attach_field(&m, g_fld, sizeof g_fld), AMR_OK);
+    ck_assert(!amr_segment_free(&m, 0.5f, 1.625f, 3.0f, 1.625f, 0.15f));
+    ck_assert(amr_segment_free(&m, 0.5f, 0.5f, 3.0f, 0.5f, 0.15f)); /* far from (32, 32) */
+    memset(g_fld, AMR_MAP_FIELD_CAP, AMR_MAP_FIELD_BYTES(64, 64));
+    ck_assert(amr_segment_free(&m, 0.5f, 1.625f, 3.0f, 1.625f, 0.15f));
+    m.field = NULL;
+    ck_assert(!amr_segment_free(&m, 0.5f, 1.625f, 3.0f, 1.625f, 0.15f));
+}
+END_TEST
+
 static Suite *collide_suite(void)
 {
     Suite *s = suite_create("collide");
@@ -430,9 +629,13 @@ static Suite *collide_suite(void)
     tcase_add_test(tr, random_segments_zero_clearance);
     tcase_add_test(tr, violation_counts_clearance);
     tcase_add_test(tr, block_summary_same_counts);
+    tcase_add_test(tr, clearance_field_same_counts);
     suite_add_tcase(s, tr);
     TCase *tb = tcase_create("block_summary");
+    tcase_set_timeout(tb, 240);
     tcase_add_test(tb, block_summary_follows_cells);
+    tcase_add_test(tb, clearance_field_follows_cells);
+    tcase_add_test(tb, clearance_field_is_used);
     suite_add_tcase(s, tb);
     TCase *te = tcase_create("edge_cases");
     tcase_add_test(te, edge_touching_allowed_at_zero_clearance);

@@ -15,8 +15,9 @@ default pipeline and in paper mode:
   least-squares fit of log(time) on log(size) gives the exponent of each.
 
 The planner's workspace is fixed at build time (`amr_sim bench --sizes`);
-the host process also holds the map (one bit per cell) and the loader's
-buffers, which is what max RSS shows.
+the host process also holds the map (one bit per cell, its block summary and
+its clearance field, one byte per cell) and the loader's buffers, which is
+what max RSS shows.
 
 Every number comes from this machine, in one run; wall times depend on the
 machine's load (the report says how many runs each median is over).
@@ -271,7 +272,8 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
         lines += [f"| `{k}` | {v:,} |" for k, v in ws.items()]
         lines += ["", "`amr_planner_t` (which holds the swarm, GA and search workspaces in one "
                   "union) is all the default planner uses besides the caller's map (one bit per "
-                  "cell) and stack; the grid and visibility-graph baselines have their own "
+                  "cell; on the host also its clearance field, one byte per cell, which the "
+                  "target does not attach) and stack; the grid and visibility-graph baselines have their own "
                   "workspaces (host only)."]
     lines += ["", "## Growth", ""]
     ms = growth.get("map")
@@ -302,8 +304,8 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
                   f" (∝ side^{2 * e_plan:.2f})"
                   + (f", instructions ∝ cells^{e_ins:.2f} (maps up to {with_cg[-1]['n']}²)"
                      if math.isfinite(e_ins) else "")
-                  + f"; path length ∝ cells^{e_len:.2f}; max RSS ∝ cells^{e_rss:.2f} (the map bits "
-                  "and the loader's image buffer grow with the cells; the planner's workspace does "
+                  + f"; path length ∝ cells^{e_len:.2f}; max RSS ∝ cells^{e_rss:.2f} (the map bits, "
+                  "its clearance field and the loader's image buffer grow with the cells; the planner's workspace does "
                   "not).",
                   "", f"Largest map ({big['n']}², {big['n'] * RES:g} m): plan "
                   f"{fmt_ms(big['plan_ms'])} ms, process {fmt_ms(big['wall_ms'])} ms "
@@ -337,8 +339,12 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
     lines += ["", "## What grows how", "",
               "- One cost evaluation is one exact collision check per segment. A check walks the "
               "rows of the segment's band (|Δy| / res + 2 c / res + 1 rows), a few dozen "
-              "instructions a row, and decides the occupied cells it meets; so it grows with the "
-              "segment's extent in cells, not with the map's area.",
+              "instructions a row, and decides the occupied cells it meets (those whose centre is "
+              "near enough to the segment a word at a time); so it grows with the segment's "
+              "extent in cells, not with the map's area. On the host, a segment that stays more "
+              "than about c + 1 cell from every occupied cell is answered first by a few steps "
+              "along the map's clearance field (most of the free ones on Case A), without its "
+              "band.",
               "- A swarm plan makes particles × (iterations + 1) evaluations of K + 1 segments "
               "each (the default pipeline adds the coarse search and the refinement, a fixed "
               "part). The instructions per evaluation fall as the swarm grows (more of its "

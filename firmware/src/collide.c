@@ -329,6 +329,9 @@ typedef struct {
     float line_yes, line_no; /* |cross| thresholds (middle zone) */
     float pt_yes, pt_no;     /* squared point-box thresholds (end zones) */
     float no2, yes2;         /* squared centre-distance thresholds (straddling squares) */
+    float vmin, vmax, idv;   /* the segment's y range; 1 / dv (0 when dv = 0) */
+    float rho, mu;           /* sure hits (word_hits): centre radius, x margin */
+    bool sure;               /* rho is large enough for sure hits */
 } seg_cells_t;
 
 /* Squared distance from point (px, py) to the unit square at (cx, cy). */
@@ -393,19 +396,101 @@ static bool cell_hit(const seg_cells_t *g, int32_t cx, int32_t iy)
     return cell_violates(g->map, cx, iy, g->ax, g->ay, g->bx, g->by, g->c);
 }
 
+/* Number of set bits of w (the same on every target, without a call). */
+static uint32_t bit_count(uint64_t w)
+{
+    w = w - ((w >> 1) & 0x5555555555555555u);
+    w = (w & 0x3333333333333333u) + ((w >> 2) & 0x3333333333333333u);
+    w = (w + (w >> 4)) & 0x0F0F0F0F0F0F0F0Fu;
+    return (uint32_t)((w * 0x0101010101010101u) >> 56);
+}
+
+/* The sure hits of row iy: the cells cx in [*ilo, *ihi] (false when there
+ * are none within 0 .. xmax) whose centre (X, yc), yc = iy + 1/2, lies
+ * within rho + mu of a point of the segment S (cell units, S(t) = (u0, v0)
+ * + t (du, dv)), so within r + 1/2 - eps of it: each such square, which
+ * holds the disc of radius 1/2 about its centre, is within r - eps of S,
+ * and cell_hit says yes for it (its "no" answers all need a distance
+ * beyond r + eps less their rounding, far below eps). Two sets of centres,
+ * each an interval of X:
+ *  A (vertical): X in the x range of S over y in [yc - rho, yc + rho]:
+ *    S has a point (X, y) with |y - yc| <= rho;
+ *  B (horizontal, when yc is in S's y range): |X - x(yc)| <= rho.
+ * Both are taken shrunk by mu, which covers the rounding of the x and y
+ * of the computed points of S (a few u mag, u = 2^-24, and their parameter
+ * t at most 3u off [0, 1]); when both apply they overlap (B holds x(yc)
+ * and reaches rho - mu > 2 mu beyond it), so their hull is their union.
+ */
+static bool sure_span(const seg_cells_t *g, int32_t iy, int32_t xmax, int32_t *ilo, int32_t *ihi)
+{
+    const float yc = (float)iy + 0.5f;
+    float wa = maxf(g->vmin, yc - g->rho), wb = minf(g->vmax, yc + g->rho);
+    if (!(wa <= wb)) {
+        return false;
+    }
+    float xa = g->u0, xb = g->u0 + g->du;
+    if (g->dv != 0.0f) {
+        xa = g->u0 + g->du * ((wa - g->v0) * g->idv);
+        xb = g->u0 + g->du * ((wb - g->v0) * g->idv);
+    }
+    float lo = minf(xa, xb) + g->mu, hi = maxf(xa, xb) - g->mu;
+    if (g->dv != 0.0f && yc >= g->vmin && yc <= g->vmax) {
+        float xc = g->u0 + g->du * ((yc - g->v0) * g->idv);
+        lo = minf(lo, xc - (g->rho - g->mu));
+        hi = maxf(hi, xc + (g->rho - g->mu));
+    }
+    /* Cells cx with cx + 1/2 in [lo, hi], within 0 .. xmax. */
+    float a = maxf(lo - 0.5f, 0.0f), b = minf(hi - 0.5f, (float)xmax);
+    if (!(a <= b)) {
+        return false;
+    }
+    int32_t l = (int32_t)a, h = (int32_t)b; /* a, b >= 0: floor */
+    l += (float)l < a ? 1 : 0;              /* ceil(a) */
+    *ilo = l;
+    *ihi = h;
+    return l <= h;
+}
+
+/* The sure hits of row iy among cells cx0 .. cx0 + 63, as a mask. */
+static uint64_t sure_mask(const seg_cells_t *g, int32_t cx0, int32_t iy)
+{
+    int32_t l, h;
+    if (!sure_span(g, iy, (int32_t)g->map->width - 1, &l, &h)) {
+        return 0u;
+    }
+    l = l > cx0 ? l : cx0;
+    h = h < cx0 + 63 ? h : cx0 + 63;
+    if (l > h) {
+        return 0u;
+    }
+    return (~(uint64_t)0 >> (63u - (uint32_t)(h - l))) << (uint32_t)(l - cx0);
+}
+
 /* Violating cells among the occupied cells cx0 + j (bit j of word set) of
- * row iy, counted up to need. */
+ * row iy, counted up to need: in words of three occupied cells or more,
+ * the sure hits (sure_mask) at once, the others one at a time. */
 static AMR_COLD uint32_t word_hits(const seg_cells_t *g, uint64_t word, int32_t cx0, int32_t iy,
                                    uint32_t need)
 {
     uint32_t n = 0;
-    do {
+    uint64_t two = word & (word - 1u); /* word less its lowest cell */
+    if (g->sure && (two & (two - 1u)) != 0u) { /* three cells or more: worth a mask */
+        uint64_t sure = word & sure_mask(g, cx0, iy);
+        if (sure != 0u) {
+            n = bit_count(sure);
+            if (n >= need) {
+                return need;
+            }
+            word &= ~sure;
+        }
+    }
+    while (word != 0u) {
         int32_t cx = cx0 + (int32_t)lowest_bit(word);
         word &= word - 1u;
         if (cell_hit(g, cx, iy) && ++n >= need) {
             break;
         }
-    } while (word != 0u);
+    }
     return n;
 }
 
@@ -422,6 +507,15 @@ typedef struct {
     float x0, k, klo, khi, xlo, xhi;
     int32_t cmin, cmax; /* cells cmin .. cmax only (0 .. width - 1, or less) */
 } band_walk_t;
+
+/* The 64 bits of the map from byte i on (bit j of the result: bit j of
+ * the little-endian word). */
+static uint64_t load_word(const uint8_t *p)
+{
+    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
+           (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
+           (uint64_t)p[7] << 56;
+}
 
 /* The next word of occupied candidate cells (bit j: cell *cx0 + j of row
  * *iy), or 0 when the band is done. No calls inside, so the walk stays in
@@ -463,11 +557,8 @@ static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
         }
         uint32_t byte = bit >> 3;
         byte = byte < last ? byte : last;
-        const uint8_t *p = bits + byte;
         uint32_t off = bit - 8u * byte; /* 0 .. 63 */
-        uint64_t word = ((uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 |
-                         (uint64_t)p[3] << 24 | (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 |
-                         (uint64_t)p[6] << 48 | (uint64_t)p[7] << 56) >> off;
+        uint64_t word = load_word(bits + byte) >> off;
         uint32_t span = 64u - off, left = end - bit; /* bits after the first */
         if (left < span) {
             word &= ~(uint64_t)0 >> (63u - left);
@@ -522,7 +613,7 @@ static uint64_t band_next_small(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
  * on every cell of the band (tests/test_collide.c compares it with a
  * brute-force reference). Endpoints: map-relative metres, inside the map. */
 static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, float bx,
-                                     float by, float c, uint32_t max_count)
+                                     float by, float c, uint32_t max_count, const float *part)
 {
     seg_cells_t g;
     const float inv = 1.0f / map->resolution;
@@ -554,6 +645,12 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     g.line_no = rout * len + g.hs;
     g.pt_yes = r > eps ? (r - eps) * (r - eps) : -1.0f;
     g.pt_no = rout * rout;
+    g.vmin = minf(v0, v1);
+    g.vmax = maxf(v0, v1);
+    g.idv = dv != 0.0f ? 1.0f / dv : 0.0f;
+    g.mu = 1e-3f + 1e-5f * mag;
+    g.rho = r + 0.5f - eps - g.mu;
+    g.sure = g.rho > 4.0f * g.mu;
 
     /* Candidates: the capsule's bounding box, cut (when the segment is not
      * horizontal) by the strip of the infinite line at distance rout, both
@@ -578,9 +675,20 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
         bw.klo = minf(k, 0.0f) - half_w;
         bw.khi = maxf(k, 0.0f) + half_w;
     }
+    float ylo = minf(v0, v1), yhi = maxf(v0, v1);
+    if (part != NULL) {
+        /* Only the cells within rout of the part of the segment that the
+         * clearance field did not certify (field_free: the box part) can
+         * count; m2 covers the rounding of that box (a few u mag). */
+        const float m2 = 1e-3f + 1e-5f * mag;
+        bw.xlo = maxf(bw.xlo, part[0] - rout - m2);
+        bw.xhi = minf(bw.xhi, part[1] + rout + m2);
+        ylo = maxf(ylo, part[2] - m2);
+        yhi = minf(yhi, part[3] + m2);
+    }
     const int32_t h = (int32_t)map->height;
-    int32_t iy_lo = floor_small(maxf(minf(v0, v1) - rout, -1.0f));
-    int32_t iy_hi = floor_small(minf(maxf(v0, v1) + rout, (float)h));
+    int32_t iy_lo = floor_small(maxf(ylo - rout, -1.0f));
+    int32_t iy_hi = floor_small(minf(yhi + rout, (float)h));
     if (iy_lo < 0) iy_lo = 0;
     if (iy_hi > h - 1) iy_hi = h - 1;
     bw.iy = iy_lo - 1; /* band_next starts with row iy_lo */
@@ -644,6 +752,77 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     return count;
 }
 
+/* The early "free" answer from the map's clearance field (map.h): true only
+ * when every point of the segment is provably farther from every occupied
+ * cell than any cell the exact walks below could count. Otherwise part
+ * gets the box, in cell units, [part[0], part[1]] x [part[2], part[3]], of
+ * the points S(t), t in [ta, 1], not certified: the counted cells can only
+ * be near those. It never changes a result, only skips work
+ * (docs/equations.md, "Clearance field").
+ *
+ * In cell units (u = x / res, v = y / res, as in violations_clearance) let
+ * S(t) = (u0, v0) + t (du, dv), t in [0, 1]. The exact walks count a cell
+ * only when it lies within r + eps of S, r = (c - tol) / res and eps =
+ * 1e-3 + 2e-5 mag their margin (clearance); with c <= tol (edge rule) only
+ * when it lies within tol / res of it. rr = (c > 2 tol ? c - tol : tol) /
+ * res is at least either, in floats too (the same operations, rounded
+ * monotonically), and so is this eps (mag is computed with rr >= r).
+ *
+ * A point P in cell (ix, iy) of field value k is at distance >= k - 1 from
+ * every occupied square (map.h). From P~, the computed point of S(t_i),
+ * within e_p = 2u mag per coordinate of S(t_i) (u = 2^-24), the trace steps
+ * to t_i+1 = t_i + s / len with s = k - 1 - need, so that for t in [t_i,
+ * t_i+1] |S(t) - P~| <= s (1 + 5u) + (t rounding: u len) + 3u mag and
+ * dist(S(t)) >= need - 5u s - u len - 3u mag. With s <= 255 and need = rr
+ * + eps + extra, extra = 2e-3 + 2e-5 (mag + len), that is > rr + eps: no
+ * cell can be counted near S(t). The trace stops at ta, the first point
+ * whose step would be shorter than a quarter cell: [0, ta] is certified.
+ * The endpoints are inside the map (disc_inside), so P~ is too up to
+ * rounding and the cell indices are clamped to the map (a point within e_p
+ * of a clamped cell: the same bound, less e_p). */
+static bool field_free(const amr_map_t *map, float ax, float ay, float bx, float by, float c,
+                       float part[4])
+{
+    const float tol = AMR_COLLIDE_TOL;
+    const float inv = 1.0f / map->resolution;
+    const float u0 = ax * inv, v0 = ay * inv, u1 = bx * inv, v1 = by * inv;
+    const float du = u1 - u0, dv = v1 - v0;
+    const float rr = (c > 2.0f * tol ? c - tol : tol) * inv;
+    const float mag = maxf(maxf(fabsf(u0), fabsf(u1)), maxf(fabsf(v0), fabsf(v1))) + rr + 2.0f;
+    const float eps = 1e-3f + 2e-5f * mag;
+    const float len = sqrtf(du * du + dv * dv);
+    /* need + 1: a cell of value k allows a step of k - need1 */
+    const float need1 = rr + eps + (2e-3f + 2e-5f * (mag + len)) + 1.0f;
+    const float il = len > 0.0f ? 1.0f / len : 0.0f;
+    const uint8_t *f = map->field;
+    const uint32_t w = map->width;
+    const int32_t xm = (int32_t)w - 1, ym = (int32_t)map->height - 1;
+    float t = 0.0f;
+    for (;;) {
+        int32_t ix = (int32_t)(u0 + t * du), iy = (int32_t)(v0 + t * dv); /* > -1: floor */
+        ix = ix < 0 ? 0 : (ix > xm ? xm : ix);
+        iy = iy < 0 ? 0 : (iy > ym ? ym : iy);
+        float s = (float)f[(uint32_t)iy * w + (uint32_t)ix] - need1;
+        if (!(s >= 0.25f)) {
+            break;
+        }
+        if (!(len > 0.0f)) {
+            return true; /* a point: its own disc */
+        }
+        t += s * il;
+        if (t >= 1.0f) {
+            return true;
+        }
+    }
+    /* [0, t] is certified: only S([t, 1]) is left, in the box of its ends. */
+    float ua = u0 + t * du, ub = u0 + du, va = v0 + t * dv, vb = v0 + dv;
+    part[0] = minf(ua, ub);
+    part[1] = maxf(ua, ub);
+    part[2] = minf(va, vb);
+    part[3] = maxf(va, vb);
+    return false;
+}
+
 uint32_t amr_segment_violations(const amr_map_t *map, float ax, float ay, float bx,
                                 float by, float c, uint32_t max_count)
 {
@@ -663,10 +842,18 @@ uint32_t amr_segment_violations(const amr_map_t *map, float ax, float ay, float 
          * are not examined (the segment is rejected anyway). */
         return 1;
     }
+    float part[4];
+    const float *near = NULL;
+    if (map->field != NULL) {
+        if (field_free(map, ax, ay, bx, by, c, part)) {
+            return 0;
+        }
+        near = part;
+    }
     if (c <= AMR_COLLIDE_TOL) {
         return violations_edge_rule(map, ax, ay, bx, by, c, max_count);
     }
-    return violations_clearance(map, ax, ay, bx, by, c, max_count);
+    return violations_clearance(map, ax, ay, bx, by, c, max_count, near);
 }
 
 bool amr_segment_free(const amr_map_t *map, float ax, float ay, float bx, float by, float c)

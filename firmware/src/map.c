@@ -37,6 +37,7 @@ static amr_err_t map_setup(amr_map_t *map, uint16_t width, uint16_t height,
     map->bits = buf;
     map->wbits = NULL;
     map->blocks = NULL;
+    map->field = NULL;
     return AMR_OK;
 }
 
@@ -111,6 +112,134 @@ amr_err_t amr_map_attach_blocks(amr_map_t *map, uint8_t *buf, size_t bytes)
     return AMR_OK;
 }
 
+static uint32_t min_u(uint32_t a, uint32_t b) { return a < b ? a : b; }
+
+/* One row of a pass: row[x] = min(row[x], row[x - dir] + 1, min of
+ * near[x - 1 .. x + 1] + 1) for x from the first to the last in the pass's
+ * order (dir = +1: x0 .. x1; dir = -1: x1 .. x0); near is NULL for the
+ * first row of the pass. Locals carry the values, so the stores into row
+ * cannot slow down the loads. */
+static void field_row(uint8_t *row, const uint8_t *near, int32_t x0, int32_t x1, int32_t dir)
+{
+    int32_t x = dir > 0 ? x0 : x1, end = dir > 0 ? x1 : x0;
+    uint32_t prev = 255u; /* no neighbour before the first: at least the cap + 1 */
+    if (near == NULL) {
+        for (; x != end + dir; x += dir) {
+            prev = min_u(row[x], prev + 1u);
+            row[x] = (uint8_t)prev;
+        }
+        return;
+    }
+    uint32_t nb = 255u, nc = near[x]; /* near[x - dir], near[x] */
+    for (; x != end; x += dir) {
+        uint32_t na = near[x + dir];
+        prev = min_u(min_u(row[x], prev + 1u), min_u(min_u(nb, nc), na) + 1u);
+        row[x] = (uint8_t)prev;
+        nb = nc;
+        nc = na;
+    }
+    row[x] = (uint8_t)min_u(min_u(row[x], prev + 1u), min_u(nb, nc) + 1u);
+}
+
+/* The clearance field (map.h): F(q) = min(CAP, min over occupied o of
+ * cheb(o, q)), cheb the Chebyshev distance between cell indices.
+ *
+ * field_passes runs the two raster passes of the chessboard distance
+ * transform (Rosenfeld and Pfaltz) over the rectangle [x0, x1] x [y0, y1]:
+ * forward (rows up, x rising) each cell takes the minimum of itself and of
+ * its neighbours (x-1, y), (x-1, y-1), (x, y-1), (x+1, y-1) plus one, then
+ * backward the mirror image. Every cell ends with min over p in the
+ * rectangle of v(p) + cheb(p, q), v the values on entry: a shortest king's
+ * path from p to q inside the rectangle (inside the bounding box of p and
+ * q) can be ordered as moves of the forward mask followed by moves of the
+ * backward one, and each pass carries a value along its own moves. Values
+ * stay <= the largest on entry (<= CAP < 255). */
+static void field_passes(uint8_t *f, uint32_t w, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
+{
+    for (int32_t y = y0; y <= y1; ++y) {
+        uint8_t *row = f + (uint32_t)y * w;
+        field_row(row, y > y0 ? row - w : NULL, x0, x1, 1);
+    }
+    for (int32_t y = y1; y >= y0; --y) {
+        uint8_t *row = f + (uint32_t)y * w;
+        field_row(row, y < y1 ? row + w : NULL, x0, x1, -1);
+    }
+}
+
+/* Seeds of the transform over [x0, x1] x [y0, y1]: 0 on occupied cells,
+ * the cap elsewhere (every true value is at most the cap). */
+static void field_seed(const amr_map_t *map, uint8_t *f, int32_t x0, int32_t y0, int32_t x1,
+                       int32_t y1)
+{
+    for (int32_t y = y0; y <= y1; ++y) {
+        uint32_t i = (uint32_t)y * map->width + (uint32_t)x0;
+        uint8_t *out = f + i;
+        for (int32_t x = x0; x <= x1; ++x, ++i) {
+            uint32_t bit = ((uint32_t)map->bits[i >> 3] >> (i & 7u)) & 1u;
+            *out++ = (uint8_t)((bit - 1u) & AMR_MAP_FIELD_CAP); /* 0 when occupied */
+        }
+    }
+}
+
+amr_err_t amr_map_attach_field(amr_map_t *map, uint8_t *buf, size_t bytes)
+{
+    if (map == NULL || buf == NULL || map->bits == NULL) {
+        return AMR_ERR_ARG;
+    }
+    if (bytes < AMR_MAP_FIELD_BYTES(map->width, map->height)) {
+        return AMR_ERR_CAPACITY;
+    }
+    int32_t xm = (int32_t)map->width - 1, ym = (int32_t)map->height - 1;
+    field_seed(map, buf, 0, 0, xm, ym);
+    field_passes(buf, map->width, 0, 0, xm, ym);
+    map->field = buf;
+    return AMR_OK;
+}
+
+static int32_t clamp_i(int32_t v, int32_t lo, int32_t hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* Cell (cx, cy) has just become occupied: only values above cheb(p, q)
+ * fall, and only within CAP - 1 of it. */
+static void field_set(amr_map_t *map, int32_t cx, int32_t cy)
+{
+    const int32_t reach = (int32_t)AMR_MAP_FIELD_CAP - 1;
+    int32_t xm = (int32_t)map->width - 1, ym = (int32_t)map->height - 1;
+    int32_t x0 = clamp_i(cx - reach, 0, xm), x1 = clamp_i(cx + reach, 0, xm);
+    int32_t y0 = clamp_i(cy - reach, 0, ym), y1 = clamp_i(cy + reach, 0, ym);
+    for (int32_t y = y0; y <= y1; ++y) {
+        uint8_t *row = map->field + (uint32_t)y * map->width;
+        int32_t dy = y > cy ? y - cy : cy - y;
+        for (int32_t x = x0; x <= x1; ++x) {
+            int32_t dx = x > cx ? x - cx : cx - x;
+            uint32_t d = (uint32_t)(dx > dy ? dx : dy);
+            if (d < row[x]) {
+                row[x] = (uint8_t)d;
+            }
+        }
+    }
+}
+
+/* Cell (cx, cy) has just become free. The values that can rise are those
+ * of the cells q within CAP - 1 of it (W1; further out, cheb(p, q) >= CAP
+ * never was below the cap). They are seeded afresh and the two passes run
+ * over W2, the cells within 2 CAP - 2: for q in W1 the nearest occupied
+ * cell o, when cheb(o, q) < CAP, lies in W2 with value 0, and the passes
+ * give q at most cheb(o, q); the values of W2 outside W1 were exact and
+ * stay so; no cell falls below its true value, which is 1-Lipschitz in
+ * cheb. So every cell of W2 ends exact. */
+static void field_clear(amr_map_t *map, int32_t cx, int32_t cy)
+{
+    const int32_t r1 = (int32_t)AMR_MAP_FIELD_CAP - 1, r2 = 2 * r1;
+    int32_t xm = (int32_t)map->width - 1, ym = (int32_t)map->height - 1;
+    field_seed(map, map->field, clamp_i(cx - r1, 0, xm), clamp_i(cy - r1, 0, ym),
+               clamp_i(cx + r1, 0, xm), clamp_i(cy + r1, 0, ym));
+    field_passes(map->field, map->width, clamp_i(cx - r2, 0, xm), clamp_i(cy - r2, 0, ym),
+                 clamp_i(cx + r2, 0, xm), clamp_i(cy + r2, 0, ym));
+}
+
 void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
 {
     if (map->wbits == NULL || cx < 0 || cy < 0 || cx >= (int32_t)map->width ||
@@ -119,6 +248,7 @@ void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
     }
     uint32_t i = (uint32_t)cy * map->width + (uint32_t)cx;
     uint8_t mask = (uint8_t)(1u << (i & 7u));
+    bool was = (map->wbits[i >> 3] & mask) != 0u;
     if (occupied) {
         map->wbits[i >> 3] |= mask;
     } else {
@@ -128,6 +258,13 @@ void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
         uint32_t bx = (uint32_t)cx >> AMR_MAP_BLOCK_SHIFT, by = (uint32_t)cy >> AMR_MAP_BLOCK_SHIFT;
         block_store(map->blocks, by * (uint32_t)AMR_MAP_BLOCKS(map->width) + bx,
                     occupied || block_occupied(map, bx, by));
+    }
+    if (map->field != NULL && was != occupied) {
+        if (occupied) {
+            field_set(map, cx, cy);
+        } else {
+            field_clear(map, cx, cy);
+        }
     }
 }
 

@@ -24,7 +24,15 @@ float amr_expf(float x)
     /* e^r by its Taylor series to degree 7 (error < 1e-8 for |r| <= 0.347). */
     float p = 1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f +
                   r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
-    /* Scale by 2^k in two exact steps (k in [-126, 128]). */
+    /* Scale by 2^k: p is in [0.7, 1.42], so for k in [-125, 127] p 2^k is
+     * a normal float and one exact product does; else two exact steps (k
+     * in [-126, 128]), as the product can round once, only at the end. */
+    if (k >= -125 && k <= 127) {
+        uint32_t b = (uint32_t)(k + 127) << 23;
+        float s;
+        memcpy(&s, &b, sizeof s);
+        return p * s;
+    }
     int32_t k1 = k / 2, k2 = k - k1;
     uint32_t b1 = (uint32_t)(k1 + 127) << 23, b2 = (uint32_t)(k2 + 127) << 23;
     float s1, s2;

@@ -14,7 +14,13 @@
  * from closed forms (distance to the line, or to an endpoint, when the
  * whole square projects onto the segment's inside or beyond an end) when
  * they clear the threshold by a margin far above their rounding, else by
- * the reference test. Nothing is sampled along the segment. Penetrations up
+ * the reference test; cells whose centre is near enough to the segment to
+ * be hits beyond doubt are counted a word at a time. Nothing is sampled
+ * along the segment. With the map's clearance field (amr_map_attach_field)
+ * a conservative trace along the segment first answers "free" for
+ * segments provably far enough from every occupied cell, or narrows the
+ * walk to the part it could not certify; the counts are the same with or
+ * without it (docs/equations.md, "Clearance field"). Penetrations up
  * to AMR_COLLIDE_TOL are accepted (float32 rounding; DESIGN.md allows
  * 1e-5 m). */
 #ifndef AMR_COLLIDE_H

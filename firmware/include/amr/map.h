@@ -29,6 +29,19 @@
 /* Bytes of the block summary of a width x height map (a 256 x 256 map: 128). */
 #define AMR_MAP_BLOCK_BYTES(w, h) AMR_MAP_BYTES(AMR_MAP_BLOCKS(w), AMR_MAP_BLOCKS(h))
 
+/* The optional clearance field (amr_map_attach_field): one byte per cell,
+ * row-major like the cells, holding the Chebyshev distance from the cell to
+ * the nearest occupied cell, max(|dx|, |dy|) in cells, capped at
+ * AMR_MAP_FIELD_CAP: 0 on an occupied cell, 1 beside one, AMR_MAP_FIELD_CAP
+ * when there is none nearer. Every point of a cell with value k is at
+ * Euclidean distance >= k - 1 cells from every occupied square, which lets
+ * the collision checker certify a segment free without its band walk
+ * (docs/equations.md). A width x height map needs width * height bytes, so
+ * it is meant for the host (a 1024 x 1024 map: 1 MiB); a map without one is
+ * checked in the same way, with the same results. */
+#define AMR_MAP_FIELD_CAP 32u
+#define AMR_MAP_FIELD_BYTES(w, h) ((size_t)(w) * (size_t)(h))
+
 typedef struct {
     uint16_t width;      /* cells along x */
     uint16_t height;     /* cells along y */
@@ -38,6 +51,7 @@ typedef struct {
     const uint8_t *bits; /* caller-owned, AMR_MAP_BYTES(width, height) bytes */
     uint8_t *wbits;      /* the same bytes, writable; NULL for a map in flash */
     uint8_t *blocks;     /* caller-owned block summary, or NULL (none) */
+    uint8_t *field;      /* caller-owned clearance field, or NULL (none) */
 } amr_map_t;
 
 /* Sets up a map of free cells over buf. AMR_ERR_ARG for a zero size, a
@@ -63,7 +77,17 @@ amr_err_t amr_map_init_rom(amr_map_t *map, uint16_t width, uint16_t height,
  * AMR_ERR_CAPACITY when bytes < AMR_MAP_BLOCK_BYTES(width, height). */
 amr_err_t amr_map_attach_blocks(amr_map_t *map, uint8_t *buf, size_t bytes);
 
-/* Marks one cell. Out-of-range indices, and read-only maps, are ignored. */
+/* Attaches the clearance field over buf (caller-owned, RAM) and computes it
+ * from the map's cells (two raster passes); amr_map_set keeps it exact from
+ * then on (it is the only writer of the cells). Attach it after the cells
+ * are loaded: each amr_map_set costs up to (2 AMR_MAP_FIELD_CAP)^2 cells
+ * of work for a cell set and (4 AMR_MAP_FIELD_CAP)^2 for a cell cleared.
+ * AMR_ERR_ARG for NULL, AMR_ERR_CAPACITY when
+ * bytes < AMR_MAP_FIELD_BYTES(width, height). */
+amr_err_t amr_map_attach_field(amr_map_t *map, uint8_t *buf, size_t bytes);
+
+/* Marks one cell (and keeps the block summary and the clearance field, when
+ * attached). Out-of-range indices, and read-only maps, are ignored. */
 void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied);
 
 /* True when cell (cx, cy) is occupied; cells outside the map count as
