@@ -331,6 +331,7 @@ typedef struct {
     float no2, yes2;         /* squared centre-distance thresholds (straddling squares) */
     float vmin, vmax, idv;   /* the segment's y range; 1 / dv (0 when dv = 0) */
     float rho, mu;           /* sure hits (word_hits): centre radius, x margin */
+    float wline, zm;         /* sure hits beside the line (sure_span, C) */
     bool sure;               /* rho is large enough for sure hits */
 } seg_cells_t;
 
@@ -435,9 +436,19 @@ static bool sure_span(const seg_cells_t *g, int32_t iy, int32_t xmax, int32_t *i
     }
     float lo = minf(xa, xb) + g->mu, hi = maxf(xa, xb) - g->mu;
     if (g->dv != 0.0f && yc >= g->vmin && yc <= g->vmax) {
-        float xc = g->u0 + g->du * ((yc - g->v0) * g->idv);
+        float tc = (yc - g->v0) * g->idv;
+        float xc = g->u0 + g->du * tc;
         lo = minf(lo, xc - (g->rho - g->mu));
         hi = maxf(hi, xc + (g->rho - g->mu));
+        /* C: when every square with |X - xc| <= wline projects inside
+         * the segment (dot = tc dd + (X - xc) du, +- hs, within [0, dd]
+         * less the margin zm), its distance to S is its distance to the
+         * line, below r - eps: |cross| < line_yes. NaN (tiny dv) fails. */
+        float dc = tc * g->dd, sp = fabsf(g->du) * g->wline + g->hs + g->zm;
+        if (g->wline > 0.0f && dc - sp > 0.0f && dc + sp < g->dd) {
+            lo = minf(lo, xc - g->wline);
+            hi = maxf(hi, xc + g->wline);
+        }
     }
     /* Cells cx with cx + 1/2 in [lo, hi], within 0 .. xmax. */
     float a = maxf(lo - 0.5f, 0.0f), b = minf(hi - 0.5f, (float)xmax);
@@ -517,10 +528,12 @@ static uint64_t load_word(const uint8_t *p)
            (uint64_t)p[7] << 56;
 }
 
-/* The next word of occupied candidate cells (bit j: cell *cx0 + j of row
- * *iy), or 0 when the band is done. No calls inside, so the walk stays in
- * registers. */
-static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
+/* The violating cells of the walk's band (word_hits on each non-zero word
+ * of occupied candidate cells, bit j: cell first - row + j of row iy),
+ * counted up to max_count, from count on. The walk's state stays in
+ * registers across the (out of line) word_hits calls. */
+static uint32_t band_count(band_walk_t *bw, const seg_cells_t *g, uint32_t count,
+                           uint32_t max_count)
 {
     const uint8_t *bits = bw->bits;
     const uint32_t w = bw->w, last = bw->nbytes - 8u;
@@ -533,10 +546,7 @@ static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
     for (;;) {
         while (bit > end) {
             if (++iy > iy_hi) {
-                bw->iy = iy;
-                bw->bit = 1;
-                bw->end = 0;
-                return 0;
+                return count;
             }
             row += w;
             float xs = x0 + k * (float)iy;
@@ -567,13 +577,10 @@ static uint64_t band_next(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
         uint32_t first = bit;
         bit += span;
         if (word != 0u) {
-            bw->iy = iy;
-            bw->row = row;
-            bw->bit = bit;
-            bw->end = end;
-            *cx0 = (int32_t)(first - row);
-            *iy_out = iy;
-            return word;
+            count += word_hits(g, word, (int32_t)(first - row), iy, max_count - count);
+            if (count >= max_count) {
+                return count;
+            }
         }
     }
 }
@@ -607,7 +614,7 @@ static uint64_t band_next_small(band_walk_t *bw, int32_t *cx0, int32_t *iy_out)
 }
 
 /* c > AMR_COLLIDE_TOL: the cells of the band are found a row at a time
- * from the capsule's geometry in cell units (band_next), and each occupied
+ * from the capsule's geometry in cell units (band_count), and each occupied
  * one is decided by word_hits with a margin eps far above the rounding of
  * either computation. The count is therefore the one the exact test gives
  * on every cell of the band (tests/test_collide.c compares it with a
@@ -651,6 +658,12 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     g.mu = 1e-3f + 1e-5f * mag;
     g.rho = r + 0.5f - eps - g.mu;
     g.sure = g.rho > 4.0f * g.mu;
+    /* C (sure_span): squares in the middle zone whose centre is within
+     * wline of the line along x: |cross| = |X - x*| |dv| stays below
+     * line_yes with x* the exact x of the line at yc, |xc - x*| < mu.
+     * The factor covers the rounding of the product, zm that of dot. */
+    g.wline = g.line_yes > 0.0f ? g.line_yes * fabsf(g.idv) * (1.0f - 1e-5f) - g.mu : -1.0f;
+    g.zm = 2.0f * g.zone + 2.0f * g.mu * (fabsf(du) + fabsf(dv));
 
     /* Candidates: the capsule's bounding box, cut (when the segment is not
      * horizontal) by the strip of the infinite line at distance rout, both
@@ -659,7 +672,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     bw.bits = map->bits;
     bw.nbytes = (uint32_t)AMR_MAP_BYTES(map->width, map->height);
     bw.w = map->width;
-    bw.xlo = maxf(minf(u0, u1) - rout, -0.5f); /* > -1 (band_next); cells start at 0 */
+    bw.xlo = maxf(minf(u0, u1) - rout, -0.5f); /* > -1 (band_count); cells start at 0 */
     bw.xhi = maxf(u0, u1) + rout;
     bw.k = 0.0f;
     bw.x0 = 0.0f;
@@ -691,17 +704,20 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     int32_t iy_hi = floor_small(minf(yhi + rout, (float)h));
     if (iy_lo < 0) iy_lo = 0;
     if (iy_hi > h - 1) iy_hi = h - 1;
-    bw.iy = iy_lo - 1; /* band_next starts with row iy_lo */
+    bw.iy = iy_lo - 1; /* band_count starts with row iy_lo */
     bw.iy_hi = iy_hi;
     bw.row = (uint32_t)(iy_lo - 1) * bw.w; /* wraps for iy_lo = 0; += w undoes it */
     bw.bit = 1;
     bw.end = 0;
     uint32_t count = 0;
-    int32_t cx0 = 0, iy = 0;
-    uint64_t word;
     const bool small = bw.nbytes < 8u;
     if (small || map->blocks == NULL) {
-        while ((word = small ? band_next_small(&bw, &cx0, &iy) : band_next(&bw, &cx0, &iy)) != 0u) {
+        if (!small) {
+            return band_count(&bw, &g, 0u, max_count);
+        }
+        int32_t cx0 = 0, iy = 0;
+        uint64_t word;
+        while ((word = band_next_small(&bw, &cx0, &iy)) != 0u) {
             count += word_hits(&g, word, cx0, iy, max_count - count);
             if (count >= max_count) {
                 return count;
@@ -710,7 +726,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
         return count;
     }
     /* With the block summary: a block row at a time. Row iy's candidates
-     * are cells floor(lo(iy)) .. floor(hi(iy)) (band_next), lo and hi
+     * are cells floor(lo(iy)) .. floor(hi(iy)) (band_count), lo and hi
      * monotone in iy (in floats too: each operation rounds monotonically),
      * so those of rows g0 .. g1 lie within floor(min(lo(g0), lo(g1))) ..
      * floor(max(hi(g0), hi(g1))). Rows over free blocks only are skipped;
@@ -725,7 +741,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
         float hi = maxf(minf(xs0 + bw.khi, xhi), minf(xs1 + bw.khi, xhi));
         int32_t first, last;
         if (lo <= hi) {
-            int32_t ilo = (int32_t)lo, ihi = (int32_t)hi; /* lo > -1: as in band_next */
+            int32_t ilo = (int32_t)lo, ihi = (int32_t)hi; /* lo > -1: as in band_count */
             ilo = ilo < wmax ? ilo : wmax;
             ihi = ihi < wmax ? ihi : wmax;
             if (blocks_span(map, g0 >> AMR_MAP_BLOCK_SHIFT, ilo >> AMR_MAP_BLOCK_SHIFT,
@@ -739,11 +755,9 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
                 bw.row = (uint32_t)(g0 - 1) * bw.w; /* wraps for g0 = 0; += w undoes it */
                 bw.bit = 1;
                 bw.end = 0;
-                while ((word = band_next(&bw, &cx0, &iy)) != 0u) {
-                    count += word_hits(&g, word, cx0, iy, max_count - count);
-                    if (count >= max_count) {
-                        return count;
-                    }
+                count = band_count(&bw, &g, count, max_count);
+                if (count >= max_count) {
+                    return count;
                 }
             }
         }

@@ -7,38 +7,7 @@
 
 float amr_expf(float x)
 {
-    if (!(x == x)) {
-        return x;
-    }
-    if (x < -87.3f) {
-        return 0.0f;
-    }
-    if (x > 88.7f) {
-        return (float)1e38f * 10.0f; /* overflow to +inf */
-    }
-    /* x = k ln2 + r, |r| <= ln2 / 2, ln2 split in two for exactness. */
-    const float ln2_hi = 0.693145751953125f, ln2_lo = 1.428606765330187e-6f;
-    float kf = x * 1.44269504088896341f;
-    int32_t k = (int32_t)(kf < 0.0f ? kf - 0.5f : kf + 0.5f);
-    float r = (x - (float)k * ln2_hi) - (float)k * ln2_lo;
-    /* e^r by its Taylor series to degree 7 (error < 1e-8 for |r| <= 0.347). */
-    float p = 1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f +
-                  r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
-    /* Scale by 2^k: p is in [0.7, 1.42], so for k in [-125, 127] p 2^k is
-     * a normal float and one exact product does; else two exact steps (k
-     * in [-126, 128]), as the product can round once, only at the end. */
-    if (k >= -125 && k <= 127) {
-        uint32_t b = (uint32_t)(k + 127) << 23;
-        float s;
-        memcpy(&s, &b, sizeof s);
-        return p * s;
-    }
-    int32_t k1 = k / 2, k2 = k - k1;
-    uint32_t b1 = (uint32_t)(k1 + 127) << 23, b2 = (uint32_t)(k2 + 127) << 23;
-    float s1, s2;
-    memcpy(&s1, &b1, sizeof s1);
-    memcpy(&s2, &b2, sizeof s2);
-    return p * s1 * s2;
+    return amr_expf_inline(x);
 }
 
 float amr_logf(float x)

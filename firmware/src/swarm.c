@@ -242,7 +242,7 @@ static void step_fa(amr_swarm_t *s)
                 float e = (xi[d] - xj[d]) * inv;
                 r2 += e * e; /* Eq. 17 over the whole vector */
             }
-            float beta = beta0 * amr_expf(-gamma * r2); /* Eq. 16 */
+            float beta = beta0 * amr_expf_inline(-gamma * r2); /* Eq. 16 */
             for (uint16_t d = 0; d < dim; ++d) {
                 float eps = amr_rng_uniform(&s->rng) - 0.5f;
                 float x = xi[d] + beta * (xj[d] - xi[d]) + alpha * eps * k.range[d]; /* Eq. 18 */
@@ -269,8 +269,8 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
             float dp = (pb[d] - x[d]) * inv;          /* Eq. 19 */
             float dg = (s->gbest[d] - x[d]) * inv;    /* Eq. 20 */
             float xi = amr_rng_uniform(&s->rng) - 0.5f;
-            v[d] = w * v[d] + c1 * amr_expf(-dp * dp) * (pb[d] - x[d]) +
-                   c2 * amr_expf(-dg * dg) * (s->gbest[d] - x[d]) +
+            v[d] = w * v[d] + c1 * amr_expf_inline(-dp * dp) * (pb[d] - x[d]) +
+                   c2 * amr_expf_inline(-dg * dg) * (s->gbest[d] - x[d]) +
                    alpha * xi * k.range[d]; /* Eq. 21 */
             move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
