@@ -142,6 +142,26 @@ amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
     return AMR_OK;
 }
 
+/* The command for platform speeds (v, w): saturated with yaw priority,
+ * through the inverse dynamic model (Eqs. 23-30), remembered for the next
+ * period's accelerations and the delay prediction. */
+static amr_err_t command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *out)
+{
+    float vs, wsat;
+    amr_err_t err = amr_saturate_yaw_priority(v, w, tk->robot.L, tk->wheel_max, &vs, &wsat);
+    if (err != AMR_OK) {
+        return err;
+    }
+    err = amr_inverse_dynamics(&tk->robot, vs, wsat, tk->v_prev, tk->w_prev, tk->ts, out);
+    if (err != AMR_OK) {
+        return err;
+    }
+    tk->v_prev = vs;
+    tk->w_prev = wsat;
+    record(tk, out);
+    return AMR_OK;
+}
+
 amr_err_t amr_tracker_step(amr_tracker_t *tk, const amr_pose_t *pose,
                            const amr_traj_ref_t *next, amr_wheel_cmd_t *out)
 {
@@ -175,19 +195,7 @@ amr_err_t amr_tracker_step(amr_tracker_t *tk, const amr_pose_t *pose,
         v = 0.0f;
         w = tk->gain * amr_wrap_pi(next->theta - pose->theta) / ts;
     }
-    float vs, wsat;
-    amr_err_t err = amr_saturate_yaw_priority(v, w, tk->robot.L, tk->wheel_max, &vs, &wsat);
-    if (err != AMR_OK) {
-        return err;
-    }
-    err = amr_inverse_dynamics(&tk->robot, vs, wsat, tk->v_prev, tk->w_prev, ts, out);
-    if (err != AMR_OK) {
-        return err;
-    }
-    tk->v_prev = vs;
-    tk->w_prev = wsat;
-    record(tk, out);
-    return AMR_OK;
+    return command(tk, v, w, out);
 }
 
 /* The deadbeat (turn, distance) from a pose to a target, with the back-up
@@ -232,17 +240,5 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     chord_move(pose, next->x, next->y, next->theta, &turn, &dist);
     float v = (ff_dist + g * (dist - ff_dist)) / ts;
     float w = (ff_turn + g * amr_wrap_pi(turn - ff_turn)) / ts;
-    float vs, wsat;
-    amr_err_t err = amr_saturate_yaw_priority(v, w, tk->robot.L, tk->wheel_max, &vs, &wsat);
-    if (err != AMR_OK) {
-        return err;
-    }
-    err = amr_inverse_dynamics(&tk->robot, vs, wsat, tk->v_prev, tk->w_prev, ts, out);
-    if (err != AMR_OK) {
-        return err;
-    }
-    tk->v_prev = vs;
-    tk->w_prev = wsat;
-    record(tk, out);
-    return AMR_OK;
+    return command(tk, v, w, out);
 }
