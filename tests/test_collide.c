@@ -177,19 +177,22 @@ END_TEST
 static uint8_t g_bbuf[AMR_MAP_BYTES(BW_MAX, BW_MAX)];
 static uint8_t g_blk[AMR_MAP_BLOCK_BYTES(BW_MAX, BW_MAX)];
 
-/* Every block bit against the cells it covers, read cell by cell. */
+/* Every block's row mask against the cells it covers, read cell by cell:
+ * bit j set exactly when row j of the block has an occupied cell. */
 static void check_blocks(const amr_map_t *m)
 {
     uint32_t bw = (uint32_t)AMR_MAP_BLOCKS(m->width), bh = (uint32_t)AMR_MAP_BLOCKS(m->height);
     for (uint32_t by = 0; by < bh; ++by)
         for (uint32_t bx = 0; bx < bw; ++bx) {
-            bool any = false;
-            for (uint32_t cy = by * AMR_MAP_BLOCK; cy < (by + 1) * AMR_MAP_BLOCK; ++cy)
-                for (uint32_t cx = bx * AMR_MAP_BLOCK; cx < (bx + 1) * AMR_MAP_BLOCK; ++cx)
-                    if (cx < m->width && cy < m->height) any |= amr_map_occupied(m, (int32_t)cx, (int32_t)cy);
-            uint32_t i = by * bw + bx;
-            ck_assert_msg(((m->blocks[i >> 3] >> (i & 7u)) & 1u) == (any ? 1u : 0u),
-                          "%ux%u map: block (%u, %u) is %d", m->width, m->height, bx, by, !any);
+            unsigned rows = 0;
+            for (uint32_t j = 0; j < AMR_MAP_BLOCK; ++j)
+                for (uint32_t cx = bx * AMR_MAP_BLOCK; cx < (bx + 1) * AMR_MAP_BLOCK; ++cx) {
+                    uint32_t cy = by * AMR_MAP_BLOCK + j;
+                    if (cx < m->width && cy < m->height && amr_map_occupied(m, (int32_t)cx, (int32_t)cy))
+                        rows |= 1u << j;
+                }
+            ck_assert_msg(m->blocks[by * bw + bx] == rows, "%ux%u map: block (%u, %u) rows 0x%02x, want 0x%02x",
+                          m->width, m->height, bx, by, m->blocks[by * bw + bx], rows);
         }
 }
 

@@ -162,58 +162,40 @@ static uint32_t lowest_bit(uint64_t w)
 #endif
 }
 
-/* Index of the highest set bit of w != 0. */
-static uint32_t highest_bit(uint32_t w)
+/* The 64 bits from p on (bit j of the result: bit j of the little-endian
+ * word). */
+static uint64_t load_word(const uint8_t *p)
 {
-#if defined(__GNUC__)
-    return 31u - (uint32_t)__builtin_clz(w);
-#else
-    uint32_t i = 0;
-    while (w >>= 1) {
-        ++i;
-    }
-    return i;
-#endif
+    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
+           (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
+           (uint64_t)p[7] << 56;
 }
 
 /* The occupied blocks of the map's block summary among blocks bx0 .. bx1
- * (inclusive) of block row by: false when there are none, else the first
- * and the last of them. */
-static bool blocks_span(const amr_map_t *map, int32_t by, int32_t bx0, int32_t bx1,
-                        int32_t *first, int32_t *last)
+ * (inclusive) of block row by: 0 when there are none, else the union of
+ * their row masks (bit j: row 8 by + j has an occupied cell in one of
+ * them), with the first and the last of them. */
+static uint32_t blocks_span(const amr_map_t *map, int32_t by, int32_t bx0, int32_t bx1,
+                            int32_t *first, int32_t *last)
 {
-    const uint8_t *b = map->blocks;
-    uint32_t row = (uint32_t)by * (uint32_t)AMR_MAP_BLOCKS(map->width);
-    uint32_t i = row + (uint32_t)bx0, end = row + (uint32_t)bx1;
-    if (end - i < 9u) {
-        /* The common case: at most two bytes of the summary. */
-        uint32_t k = i >> 3, n = end - i + 1u;
-        uint32_t v = (uint32_t)b[k] | ((end >> 3) != k ? (uint32_t)b[k + 1u] << 8 : 0u);
-        v = (v >> (i & 7u)) & ((1u << n) - 1u);
-        if (v == 0u) {
-            return false;
+    const uint8_t *b = map->blocks + (uint32_t)by * (uint32_t)AMR_MAP_BLOCKS(map->width);
+    uint32_t rows = 0;
+    int32_t i = bx0;
+    if (bx1 - bx0 >= 8) {
+        while (bx1 - i >= 7 && load_word(b + i) == 0u) {
+            i += 8; /* eight free blocks */
         }
-        *first = bx0 + (int32_t)lowest_bit(v);
-        *last = bx0 + (int32_t)highest_bit(v);
-        return true;
     }
-    bool any = false;
-    while (i <= end) {
-        uint32_t byte = (uint32_t)b[i >> 3] >> (i & 7u);
-        if (byte == 0u) {
-            i += 8u - (i & 7u); /* no occupied block in the rest of this byte */
-            continue;
-        }
-        if (byte & 1u) {
-            if (!any) {
-                *first = (int32_t)(i - row);
-                any = true;
+    for (; i <= bx1; ++i) {
+        if (b[i] != 0u) {
+            if (rows == 0u) {
+                *first = i;
             }
-            *last = (int32_t)(i - row);
+            *last = i;
+            rows |= b[i];
         }
-        ++i;
     }
-    return any;
+    return rows;
 }
 
 /* c <= AMR_COLLIDE_TOL: the edge rule of cell_violates needs every
@@ -332,7 +314,9 @@ typedef struct {
     float vmin, vmax, idv;   /* the segment's y range; 1 / dv (0 when dv = 0) */
     float rho, mu;           /* sure hits (word_hits): centre radius, x margin */
     float wline, zm;         /* sure hits beside the line (sure_span, C) */
+    float spc;               /* |du| wline + hs + zm (sure_span, C) */
     bool sure;               /* rho is large enough for sure hits */
+    bool c_ok;               /* C can apply: wline > 0 and dv != 0 */
 } seg_cells_t;
 
 /* Squared distance from point (px, py) to the unit square at (cx, cy). */
@@ -444,8 +428,8 @@ static bool sure_span(const seg_cells_t *g, int32_t iy, int32_t xmax, int32_t *i
          * the segment (dot = tc dd + (X - xc) du, +- hs, within [0, dd]
          * less the margin zm), its distance to S is its distance to the
          * line, below r - eps: |cross| < line_yes. NaN (tiny dv) fails. */
-        float dc = tc * g->dd, sp = fabsf(g->du) * g->wline + g->hs + g->zm;
-        if (g->wline > 0.0f && dc - sp > 0.0f && dc + sp < g->dd) {
+        float dc = tc * g->dd;
+        if (g->wline > 0.0f && dc - g->spc > 0.0f && dc + g->spc < g->dd) {
             lo = minf(lo, xc - g->wline);
             hi = maxf(hi, xc + g->wline);
         }
@@ -478,8 +462,23 @@ static uint64_t sure_mask(const seg_cells_t *g, int32_t cx0, int32_t iy)
 }
 
 /* Violating cells among the occupied cells cx0 + j (bit j of word set) of
- * row iy, counted up to need: in words of three occupied cells or more,
- * the sure hits (sure_mask) at once, the others one at a time. */
+ * row iy, one cell_hit at a time, counted up to need. */
+static uint32_t cells_hits(const seg_cells_t *g, uint64_t word, int32_t cx0, int32_t iy,
+                           uint32_t need)
+{
+    uint32_t n = 0;
+    while (word != 0u) {
+        int32_t cx = cx0 + (int32_t)lowest_bit(word);
+        word &= word - 1u;
+        if (cell_hit(g, cx, iy) && ++n >= need) {
+            break;
+        }
+    }
+    return n;
+}
+
+/* The same count: in words of three occupied cells or more, the sure hits
+ * (sure_mask) at once, the others one at a time. */
 static AMR_COLD uint32_t word_hits(const seg_cells_t *g, uint64_t word, int32_t cx0, int32_t iy,
                                    uint32_t need)
 {
@@ -495,20 +494,46 @@ static AMR_COLD uint32_t word_hits(const seg_cells_t *g, uint64_t word, int32_t 
             word &= ~sure;
         }
     }
-    while (word != 0u) {
-        int32_t cx = cx0 + (int32_t)lowest_bit(word);
-        word &= word - 1u;
-        if (cell_hit(g, cx, iy) && ++n >= need) {
-            break;
-        }
+    return n + cells_hits(g, word, cx0, iy, need - n);
+}
+
+/* Rows away from the segment's ends: part C of sure_span alone, when it
+ * applies to row iy, as a mask of cells cx0 .. cx0 + 63 (the same floats
+ * as sure_span, so a subset of its sure hits). False when C does not
+ * apply. */
+static bool middle_mask(const seg_cells_t *g, int32_t iy, int32_t cx0, int32_t xmax,
+                        uint64_t *mask)
+{
+    const float yc = (float)iy + 0.5f;
+    if (!(g->c_ok && yc >= g->vmin && yc <= g->vmax)) {
+        return false;
     }
-    return n;
+    float tc = (yc - g->v0) * g->idv;
+    float dc = tc * g->dd;
+    if (!(dc - g->spc > 0.0f && dc + g->spc < g->dd)) {
+        return false;
+    }
+    float xc = g->u0 + g->du * tc;
+    float a = maxf(xc - g->wline - 0.5f, 0.0f), b = minf(xc + g->wline - 0.5f, (float)xmax);
+    *mask = 0u;
+    if (!(a <= b)) {
+        return true;
+    }
+    int32_t l = (int32_t)a, h = (int32_t)b; /* a, b >= 0: floor */
+    l += (float)l < a ? 1 : 0;              /* ceil(a) */
+    l = l > cx0 ? l : cx0;
+    h = h < cx0 + 63 ? h : cx0 + 63;
+    if (l <= h) {
+        *mask = (~(uint64_t)0 >> (63u - (uint32_t)(h - l))) << (uint32_t)(l - cx0);
+    }
+    return true;
 }
 
 /* The walk over the candidate cells of a segment's band, a row at a time:
  * in row iy the candidates are x in [x0 + k iy + klo, x0 + k iy + khi]
  * cut to [xlo, xhi] (xlo > -1); bit .. end (inclusive) is what is left of
- * the present row. Maps of at least 8 bytes: words are read whole from
+ * the present row. With a row mask other than 0xFF the walk stays within
+ * one block row and passes over the rows the mask shows free. Maps of at least 8 bytes: words are read whole from
  * bits[min(byte, nbytes - 8)]. */
 typedef struct {
     const uint8_t *bits;
@@ -517,16 +542,9 @@ typedef struct {
     uint32_t row, bit, end;
     float x0, k, klo, khi, xlo, xhi;
     int32_t cmin, cmax; /* cells cmin .. cmax only (0 .. width - 1, or less) */
+    uint32_t rows;      /* rows iy with bit iy & 7 clear have no occupied cell
+                         * in cmin .. cmax (0xFF: any row may have one) */
 } band_walk_t;
-
-/* The 64 bits of the map from byte i on (bit j of the result: bit j of
- * the little-endian word). */
-static uint64_t load_word(const uint8_t *p)
-{
-    return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
-           (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
-           (uint64_t)p[7] << 56;
-}
 
 /* The violating cells of the walk's band (word_hits on each non-zero word
  * of occupied candidate cells, bit j: cell first - row + j of row iy),
@@ -540,15 +558,25 @@ static uint32_t band_count(band_walk_t *bw, const seg_cells_t *g, uint32_t count
     const int32_t cmin = bw->cmin, cmax = bw->cmax;
     const float x0 = bw->x0, k = bw->k, klo = bw->klo, khi = bw->khi;
     const float xlo = bw->xlo, xhi = bw->xhi;
+    const int32_t xmax = (int32_t)w - 1;
+    const uint32_t rows = bw->rows;
     int32_t iy = bw->iy;
     const int32_t iy_hi = bw->iy_hi;
     uint32_t row = bw->row, bit = bw->bit, end = bw->end;
     for (;;) {
         while (bit > end) {
-            if (++iy > iy_hi) {
+            ++iy;
+            if (rows != 0xFFu) {
+                uint32_t next = rows >> ((uint32_t)iy & 7u); /* this row and those above */
+                if (next == 0u) {
+                    return count;
+                }
+                iy += (int32_t)lowest_bit(next);
+            }
+            if (iy > iy_hi) {
                 return count;
             }
-            row += w;
+            row = (uint32_t)iy * w;
             float xs = x0 + k * (float)iy;
             float lo = maxf(xs + klo, xlo), hi = minf(xs + khi, xhi);
             if (!(lo <= hi)) {
@@ -577,7 +605,22 @@ static uint32_t band_count(band_walk_t *bw, const seg_cells_t *g, uint32_t count
         uint32_t first = bit;
         bit += span;
         if (word != 0u) {
-            count += word_hits(g, word, (int32_t)(first - row), iy, max_count - count);
+            const int32_t cx0 = (int32_t)(first - row);
+            uint64_t sure;
+            if (middle_mask(g, iy, cx0, xmax, &sure)) {
+                sure &= word;
+                uint32_t n = bit_count(sure);
+                if (n >= max_count - count) {
+                    return max_count;
+                }
+                count += n;
+                word &= ~sure;
+                if (word != 0u) {
+                    count += cells_hits(g, word, cx0, iy, max_count - count);
+                }
+            } else {
+                count += word_hits(g, word, cx0, iy, max_count - count);
+            }
             if (count >= max_count) {
                 return count;
             }
@@ -664,6 +707,8 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
      * The factor covers the rounding of the product, zm that of dot. */
     g.wline = g.line_yes > 0.0f ? g.line_yes * fabsf(g.idv) * (1.0f - 1e-5f) - g.mu : -1.0f;
     g.zm = 2.0f * g.zone + 2.0f * g.mu * (fabsf(du) + fabsf(dv));
+    g.spc = fabsf(du) * g.wline + g.hs + g.zm;
+    g.c_ok = g.sure && g.wline > 0.0f && dv != 0.0f;
 
     /* Candidates: the capsule's bounding box, cut (when the segment is not
      * horizontal) by the strip of the infinite line at distance rout, both
@@ -680,6 +725,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     bw.khi = 1e30f;
     bw.cmin = 0;
     bw.cmax = (int32_t)map->width - 1;
+    bw.rows = 0xFFu;
     if (dv != 0.0f) {
         float k = du / dv;
         float half_w = rout * len / fabsf(dv) + eps + 1e-6f * (1.0f + fabsf(k)) * mag;
@@ -706,7 +752,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     if (iy_hi > h - 1) iy_hi = h - 1;
     bw.iy = iy_lo - 1; /* band_count starts with row iy_lo */
     bw.iy_hi = iy_hi;
-    bw.row = (uint32_t)(iy_lo - 1) * bw.w; /* wraps for iy_lo = 0; += w undoes it */
+    bw.row = (uint32_t)(iy_lo - 1) * bw.w; /* band_next_small: wraps for iy_lo = 0; += w undoes it */
     bw.bit = 1;
     bw.end = 0;
     uint32_t count = 0;
@@ -744,15 +790,17 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
             int32_t ilo = (int32_t)lo, ihi = (int32_t)hi; /* lo > -1: as in band_count */
             ilo = ilo < wmax ? ilo : wmax;
             ihi = ihi < wmax ? ihi : wmax;
-            if (blocks_span(map, g0 >> AMR_MAP_BLOCK_SHIFT, ilo >> AMR_MAP_BLOCK_SHIFT,
-                            ihi >> AMR_MAP_BLOCK_SHIFT, &first, &last)) {
-                /* Only the cells of blocks first .. last. */
+            uint32_t rows = blocks_span(map, g0 >> AMR_MAP_BLOCK_SHIFT, ilo >> AMR_MAP_BLOCK_SHIFT,
+                                        ihi >> AMR_MAP_BLOCK_SHIFT, &first, &last);
+            if (rows != 0u) {
+                /* Only the cells of blocks first .. last, in their
+                 * occupied rows. */
+                bw.rows = rows;
                 int32_t cmax = (int32_t)(((uint32_t)last << AMR_MAP_BLOCK_SHIFT) + AMR_MAP_BLOCK - 1u);
                 bw.cmin = (int32_t)((uint32_t)first << AMR_MAP_BLOCK_SHIFT);
                 bw.cmax = cmax < wmax ? cmax : wmax;
                 bw.iy = g0 - 1;
                 bw.iy_hi = g1;
-                bw.row = (uint32_t)(g0 - 1) * bw.w; /* wraps for g0 = 0; += w undoes it */
                 bw.bit = 1;
                 bw.end = 0;
                 count = band_count(&bw, &g, count, max_count);

@@ -42,21 +42,77 @@ float amr_polyline_length(const float *xy, uint32_t n)
     return len;
 }
 
-float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
-                    amr_cost_terms_t *terms)
+/* The penalty of amr_path_cost for bad segments and violations: with
+ * map width + height and the resolution both > 0, every operation rounds
+ * monotonically, so it never decreases when bad or viol grows. */
+static float penalty_of(const amr_map_t *map, uint32_t bad, uint32_t viol)
+{
+    return (float)bad * (amr_map_width_m(map) + amr_map_height_m(map)) +
+           (float)viol * map->resolution;
+}
+
+/* The one cost pass behind amr_path_cost and amr_path_cost_below. The
+ * lengths come first (in path order, as the sum always was), then the
+ * collision checks: the cost is base + penalty, base the length or the
+ * objective, and the order of the checks does not change bad or viol.
+ *
+ * With a finite bound, the pass stops as soon as the cost is proven to
+ * reach it. After some segments, with bad and viol counted so far, the
+ * final cost is at least base + penalty_of(bad, viol) (penalty_of and the
+ * sum are monotone). Before a segment is checked, cap is the fewest
+ * violations n (1 .. AMR_VIOLATION_CAP) with base + penalty_of(bad + 1,
+ * viol + n) >= bound, if there is one: the segment is then counted up to
+ * cap only, and a count of cap (the true count being cap or more) ends
+ * the pass. A count below cap is the true one, as with the full cap. */
+static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
+                       amr_cost_terms_t *terms, float bound)
 {
     const amr_map_t *map = prob->map;
     float len = 0.0f;
-    uint32_t bad = 0, viol = 0;
     float px = prob->start[0], py = prob->start[1];
     for (uint16_t i = 0; i <= k; ++i) {
         float qx = i < k ? wp[2 * i] : prob->goal[0];
         float qy = i < k ? wp[2 * i + 1] : prob->goal[1];
         len += seg_len(px, py, qx, qy);
-        uint32_t n = amr_segment_violations(map, px, py, qx, qy, prob->clearance, AMR_VIOLATION_CAP);
+        px = qx;
+        py = qy;
+    }
+    const float base =
+        prob->objective != NULL ? amr_objective_path_cost(prob->objective, prob, wp, k, len) : len;
+    uint32_t bad = 0, viol = 0;
+    const bool bounded = terms == NULL; /* terms: always the full pass */
+    if (bounded && base >= bound) {
+        return base; /* <= the cost: the penalty is >= 0 */
+    }
+    px = prob->start[0];
+    py = prob->start[1];
+    for (uint16_t i = 0; i <= k; ++i) {
+        float qx = i < k ? wp[2 * i] : prob->goal[0];
+        float qy = i < k ? wp[2 * i + 1] : prob->goal[1];
+        uint32_t cap = AMR_VIOLATION_CAP;
+        bool ends = bounded && base + penalty_of(map, bad + 1u, viol + cap) >= bound;
+        if (ends) {
+            /* the fewest n with the bound reached, in lo .. cap */
+            uint32_t lo = 1u;
+            if (base + penalty_of(map, bad + 1u, viol + 1u) >= bound) {
+                cap = 1u; /* the common case: one more bad segment is enough */
+            }
+            while (lo < cap) {
+                uint32_t mid = lo + (cap - lo) / 2u;
+                if (base + penalty_of(map, bad + 1u, viol + mid) >= bound) {
+                    cap = mid;
+                } else {
+                    lo = mid + 1u;
+                }
+            }
+        }
+        uint32_t n = amr_segment_violations(map, px, py, qx, qy, prob->clearance, cap);
         if (n > 0) {
             ++bad;
             viol += n;
+            if (ends && n >= cap) {
+                return base + penalty_of(map, bad, viol); /* >= bound, <= the cost */
+            }
         }
         px = qx;
         py = qy;
@@ -66,12 +122,18 @@ float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
         terms->bad_segments = bad;
         terms->violations = viol;
     }
-    float penalty = (float)bad * (amr_map_width_m(map) + amr_map_height_m(map)) +
-                    (float)viol * map->resolution;
-    if (prob->objective != NULL) {
-        return amr_objective_path_cost(prob->objective, prob, wp, k, len) + penalty;
-    }
-    return len + penalty;
+    return base + penalty_of(map, bad, viol);
+}
+
+float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
+                    amr_cost_terms_t *terms)
+{
+    return path_cost(prob, wp, k, terms, INFINITY);
+}
+
+float amr_path_cost_below(const amr_problem_t *prob, const float *wp, uint16_t k, float bound)
+{
+    return path_cost(prob, wp, k, NULL, bound);
 }
 
 amr_err_t amr_problem_bounds(const amr_problem_t *prob, uint16_t max_waypoints, float *lo,

@@ -66,31 +66,23 @@ static bool cell_bit(const amr_map_t *map, uint32_t cx, uint32_t cy)
     return (map->bits[i >> 3] >> (i & 7u)) & 1u;
 }
 
-/* Is any cell of block (bx, by) occupied? */
-static bool block_occupied(const amr_map_t *map, uint32_t bx, uint32_t by)
+/* The rows of block (bx, by) that hold an occupied cell (bit j: row j). */
+static uint8_t block_rows(const amr_map_t *map, uint32_t bx, uint32_t by)
 {
     uint32_t x0 = bx << AMR_MAP_BLOCK_SHIFT, y0 = by << AMR_MAP_BLOCK_SHIFT;
     uint32_t x1 = x0 + AMR_MAP_BLOCK, y1 = y0 + AMR_MAP_BLOCK;
     x1 = x1 < map->width ? x1 : map->width;
     y1 = y1 < map->height ? y1 : map->height;
+    uint8_t rows = 0;
     for (uint32_t cy = y0; cy < y1; ++cy) {
         for (uint32_t cx = x0; cx < x1; ++cx) {
             if (cell_bit(map, cx, cy)) {
-                return true;
+                rows |= (uint8_t)(1u << (cy - y0));
+                break;
             }
         }
     }
-    return false;
-}
-
-static void block_store(uint8_t *blocks, uint32_t i, bool occupied)
-{
-    uint8_t mask = (uint8_t)(1u << (i & 7u));
-    if (occupied) {
-        blocks[i >> 3] |= mask;
-    } else {
-        blocks[i >> 3] &= (uint8_t)~mask;
-    }
+    return rows;
 }
 
 amr_err_t amr_map_attach_blocks(amr_map_t *map, uint8_t *buf, size_t bytes)
@@ -102,10 +94,9 @@ amr_err_t amr_map_attach_blocks(amr_map_t *map, uint8_t *buf, size_t bytes)
         return AMR_ERR_CAPACITY;
     }
     uint32_t bw = (uint32_t)AMR_MAP_BLOCKS(map->width), bh = (uint32_t)AMR_MAP_BLOCKS(map->height);
-    memset(buf, 0, AMR_MAP_BLOCK_BYTES(map->width, map->height));
     for (uint32_t by = 0; by < bh; ++by) {
         for (uint32_t bx = 0; bx < bw; ++bx) {
-            block_store(buf, by * bw + bx, block_occupied(map, bx, by));
+            buf[by * bw + bx] = block_rows(map, bx, by);
         }
     }
     map->blocks = buf;
@@ -254,10 +245,18 @@ void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
     } else {
         map->wbits[i >> 3] &= (uint8_t)~mask;
     }
-    if (map->blocks != NULL) {
+    if (map->blocks != NULL && was != occupied) {
+        /* Row cy & 7 of the cell's block: occupied, or still so elsewhere. */
         uint32_t bx = (uint32_t)cx >> AMR_MAP_BLOCK_SHIFT, by = (uint32_t)cy >> AMR_MAP_BLOCK_SHIFT;
-        block_store(map->blocks, by * (uint32_t)AMR_MAP_BLOCKS(map->width) + bx,
-                    occupied || block_occupied(map, bx, by));
+        uint8_t *b = &map->blocks[by * (uint32_t)AMR_MAP_BLOCKS(map->width) + bx];
+        uint8_t bit = (uint8_t)(1u << ((uint32_t)cy & (AMR_MAP_BLOCK - 1u)));
+        bool any = occupied;
+        uint32_t x1 = (bx << AMR_MAP_BLOCK_SHIFT) + AMR_MAP_BLOCK;
+        x1 = x1 < map->width ? x1 : map->width;
+        for (uint32_t x = bx << AMR_MAP_BLOCK_SHIFT; x < x1 && !any; ++x) {
+            any = cell_bit(map, x, (uint32_t)cy);
+        }
+        *b = any ? (uint8_t)(*b | bit) : (uint8_t)(*b & (uint8_t)~bit);
     }
     if (map->field != NULL && was != occupied) {
         if (occupied) {

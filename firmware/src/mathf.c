@@ -10,6 +10,59 @@ float amr_expf(float x)
     return amr_expf_inline(x);
 }
 
+#if defined(__GNUC__) && defined(__SSE2__)
+typedef float amr_v4f __attribute__((vector_size(16)));
+typedef int32_t amr_v4i __attribute__((vector_size(16)));
+
+/* amr_expf_inline on four x in [-2, 0]: there kf = x log2(e) is in
+ * [-2.9, 0], k in [-3, 0] and the scale 2^k normal, so the single-product
+ * branch applies. Each lane does the scalar operations in the same order:
+ * the rounding of k (kf -+ 0.5 by sign, then truncation), r, the Taylor
+ * polynomial, the product by the bits of 2^k. */
+static amr_v4f expf_unit4(amr_v4f x)
+{
+    const float ln2_hi = 0.693145751953125f, ln2_lo = 1.428606765330187e-6f;
+    const amr_v4f half = {0.5f, 0.5f, 0.5f, 0.5f}, one = {1.0f, 1.0f, 1.0f, 1.0f};
+    const amr_v4f zero = {0.0f, 0.0f, 0.0f, 0.0f};
+    amr_v4f kf = x * 1.44269504088896341f;
+    amr_v4i neg = kf < zero;
+    amr_v4f up = kf + half, down = kf - half;
+    amr_v4i sel = ((amr_v4i)down & neg) | ((amr_v4i)up & ~neg);
+    amr_v4i k = __builtin_convertvector((amr_v4f)sel, amr_v4i);
+    amr_v4f fk = __builtin_convertvector(k, amr_v4f);
+    amr_v4f r = (x - fk * ln2_hi) - fk * ln2_lo;
+    amr_v4f p = one + r * (one + r * (half + r * (1.0f / 6.0f + r * (1.0f / 24.0f +
+                    r * (1.0f / 120.0f + r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
+    amr_v4i b = (k + 127) << 23;
+    return p * (amr_v4f)b;
+}
+#endif
+
+void amr_expf_batch(float *dst, const float *src, uint32_t n)
+{
+    uint32_t i = 0;
+#if defined(__GNUC__) && defined(__SSE2__)
+    for (; i + 4u <= n; i += 4u) {
+        amr_v4f x;
+        memcpy(&x, src + i, sizeof x);
+        amr_v4i in = (x >= -2.0f) & (x <= 0.0f); /* NaN: not in */
+        uint64_t two[2];
+        memcpy(two, &in, sizeof two);
+        if ((two[0] & two[1]) == ~(uint64_t)0) {
+            amr_v4f y = expf_unit4(x);
+            memcpy(dst + i, &y, sizeof y);
+        } else {
+            for (uint32_t j = 0; j < 4u; ++j) {
+                dst[i + j] = amr_expf_inline(x[j]);
+            }
+        }
+    }
+#endif
+    for (; i < n; ++i) {
+        dst[i] = amr_expf_inline(src[i]);
+    }
+}
+
 float amr_logf(float x)
 {
     if (!(x > 0.0f)) {

@@ -96,6 +96,22 @@ static void evaluate(amr_swarm_t *s, uint16_t p)
     s->evaluations++;
 }
 
+/* An evaluation after the first, for the algorithms whose step does not
+ * read cost[]: the cost only matters when it beats pcost[p] (and gcost <=
+ * pcost[p]), so it is computed exactly below pcost[p] and otherwise only
+ * far enough to show that it is not (cost[p] is then a value >= pcost[p]
+ * and <= the cost). FA compares the fireflies' costs with each other and
+ * gets them exactly. */
+static void evaluate_step(amr_swarm_t *s, uint16_t p)
+{
+    if (s->par.algo == AMR_ALGO_FA) {
+        evaluate(s, p);
+        return;
+    }
+    s->cost[p] = amr_path_cost_below(s->prob, s->x[p], s->prob->waypoints, s->pcost[p]);
+    s->evaluations++;
+}
+
 /* Personal and global bests after an evaluation pass. Strict improvement
  * only, so the reported best iteration is the first that reached it. */
 static void update_bests(amr_swarm_t *s)
@@ -262,15 +278,20 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
     step_consts(s, &k);
     const float inv = 1.0f / s->scale, alpha = s->alpha;
     const uint16_t n = s->par.particles, dim = s->dim;
+    float e[2 * AMR_MAX_DIM]; /* the damping factors of one particle */
     for (uint16_t p = 0; p < n; ++p) {
         float *x = s->x[p], *v = s->v[p];
         const float *pb = s->pbest[p];
         for (uint16_t d = 0; d < dim; ++d) {
-            float dp = (pb[d] - x[d]) * inv;          /* Eq. 19 */
-            float dg = (s->gbest[d] - x[d]) * inv;    /* Eq. 20 */
+            float dp = (pb[d] - x[d]) * inv;       /* Eq. 19 */
+            float dg = (s->gbest[d] - x[d]) * inv; /* Eq. 20 */
+            e[d] = -dp * dp;
+            e[dim + d] = -dg * dg;
+        }
+        amr_expf_batch(e, e, 2u * dim); /* each x[d] is read before it moves */
+        for (uint16_t d = 0; d < dim; ++d) {
             float xi = amr_rng_uniform(&s->rng) - 0.5f;
-            v[d] = w * v[d] + c1 * amr_expf_inline(-dp * dp) * (pb[d] - x[d]) +
-                   c2 * amr_expf_inline(-dg * dg) * (s->gbest[d] - x[d]) +
+            v[d] = w * v[d] + c1 * e[d] * (pb[d] - x[d]) + c2 * e[dim + d] * (s->gbest[d] - x[d]) +
                    alpha * xi * k.range[d]; /* Eq. 21 */
             move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
@@ -314,7 +335,7 @@ bool amr_swarm_step(amr_swarm_t *s)
     }
     s->iter = it;
     for (uint16_t p = 0; p < par->particles; ++p) {
-        evaluate(s, p);
+        evaluate_step(s, p);
     }
     update_bests(s);
     if (s->history != NULL && it - 1 < s->history_cap) {

@@ -32,6 +32,13 @@ typedef struct {
 float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
                     amr_cost_terms_t *terms);
 
+/* amr_path_cost when that is below bound; otherwise some value v with
+ * bound <= v <= amr_path_cost (the pass stops once the cost is proven to
+ * reach the bound). For an optimizer that keeps a candidate only when it
+ * beats a known cost, the same decisions for less work. bound = INFINITY
+ * gives amr_path_cost exactly. */
+float amr_path_cost_below(const amr_problem_t *prob, const float *wp, uint16_t k, float bound);
+
 /* Validates a problem for an optimizer over its 2K coordinates and writes
  * each coordinate's bounds (the map shrunk by the clearance, so the robot's
  * disc stays inside): AMR_ERR_CAPACITY for K outside 1 .. max_waypoints,

@@ -18,16 +18,18 @@
 /* Bytes a caller must provide for a width x height map. */
 #define AMR_MAP_BYTES(w, h) ((((size_t)(w) * (size_t)(h)) + 7u) / 8u)
 
-/* The optional block summary (amr_map_attach_blocks): one bit per block of
- * AMR_MAP_BLOCK x AMR_MAP_BLOCK cells, set when any cell of the block is
- * occupied; blocks row-major from the bottom like the cells, the last
- * column and row of blocks cut by the map's sides. It lets the collision
- * checker pass over free blocks without reading their cells. */
+/* The optional block summary (amr_map_attach_blocks): one byte per block of
+ * AMR_MAP_BLOCK x AMR_MAP_BLOCK cells, bit j set when row j of the block
+ * (cells y = 8 by + j) has an occupied cell, so 0 for a free block; blocks
+ * row-major from the bottom like the cells, the last column and row of
+ * blocks cut by the map's sides. It lets the collision checker pass over
+ * free blocks, and over the free rows of the others, without reading their
+ * cells. */
 #define AMR_MAP_BLOCK_SHIFT 3u
 #define AMR_MAP_BLOCK (1u << AMR_MAP_BLOCK_SHIFT)
 #define AMR_MAP_BLOCKS(n) (((size_t)(n) + AMR_MAP_BLOCK - 1u) >> AMR_MAP_BLOCK_SHIFT)
-/* Bytes of the block summary of a width x height map (a 256 x 256 map: 128). */
-#define AMR_MAP_BLOCK_BYTES(w, h) AMR_MAP_BYTES(AMR_MAP_BLOCKS(w), AMR_MAP_BLOCKS(h))
+/* Bytes of the block summary of a width x height map (a 256 x 256 map: 1,024). */
+#define AMR_MAP_BLOCK_BYTES(w, h) (AMR_MAP_BLOCKS(w) * AMR_MAP_BLOCKS(h))
 
 /* The optional clearance field (amr_map_attach_field): one byte per cell,
  * row-major like the cells, holding the Chebyshev distance from the cell to

@@ -17,6 +17,13 @@ float amr_expf(float x);
  * same bits). */
 static inline float amr_expf_inline(float x);
 
+/* dst[i] = amr_expf(src[i]) for i < n, bit for bit (dst may be src).
+ * Inputs in [-2, 0] (where the scaling by 2^k is one exact product) take
+ * the same operations four at a time when the compiler has SSE2 vectors
+ * (lane-wise IEEE single precision, no contraction); every other input,
+ * and every input elsewhere, takes amr_expf_inline. */
+void amr_expf_batch(float *dst, const float *src, uint32_t n);
+
 /* ln x for float x > 0 (NaN for x < 0 or NaN, -inf for 0); relative error
  * below 3e-7. Same contract as amr_expf. */
 float amr_logf(float x);

@@ -73,7 +73,8 @@ typedef struct {
     float v[AMR_MAX_PARTICLES][AMR_MAX_DIM];
     float pbest[AMR_MAX_PARTICLES][AMR_MAX_DIM];
     float pcost[AMR_MAX_PARTICLES];
-    float cost[AMR_MAX_PARTICLES];
+    float cost[AMR_MAX_PARTICLES]; /* last evaluation; except for FA, exact only when
+                                      * below pcost (else a value >= pcost) */
     float gbest[AMR_MAX_DIM];
     float gcost;
     float lo[AMR_MAX_DIM], hi[AMR_MAX_DIM]; /* per-coordinate bounds */

@@ -49,7 +49,7 @@ typedef struct {
 static amr_mission_t g_mission;
 static hal_ctx_t g_hal;
 static amr_map_t g_map;
-/* The map's block summary (amr_map_attach_blocks), built at start-up: 128 B
+/* The map's block summary (amr_map_attach_blocks), built at start-up: 1 KiB
  * for the largest map linked, 256 x 256 cells. */
 static uint8_t g_map_blocks[AMR_MAP_BLOCK_BYTES(256, 256)];
 
