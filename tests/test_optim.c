@@ -8,6 +8,7 @@
 
 #include "amr/collide.h"
 #include "amr/mathf.h"
+#include "amr/objective.h"
 #include "amr/planner.h"
 #include "amr/rng.h"
 #include "amr/swarm.h"
@@ -100,6 +101,51 @@ START_TEST(expf_logf_against_libm)
 }
 END_TEST
 
+static uint32_t bits_of(float f)
+{
+    uint32_t b;
+    memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+/* amr_expf_batch against amr_expf bit for bit: every 1021st float of [-2, 0]
+ * (the range of the vector lanes), in and out of place, then lanes out of
+ * that range (NaN, -0, tiny, huge) at every position of a group of four,
+ * and every length's tail. */
+START_TEST(expf_batch_bit_identical)
+{
+    static float src[4096], dst[4096];
+    uint32_t n = 0, checked = 0;
+    for (uint32_t b = 0x80000000u; b <= 0xC0000000u; b += 1021u) {
+        float x;
+        memcpy(&x, &b, sizeof x);
+        src[n++] = x;
+        if (n == 4096u || b + 1021u > 0xC0000000u) {
+            amr_expf_batch(dst, src, n);
+            for (uint32_t i = 0; i < n; ++i)
+                ck_assert_msg(bits_of(dst[i]) == bits_of(amr_expf(src[i])), "expf_batch(%a)", (double)src[i]);
+            amr_expf_batch(src, src, n); /* in place */
+            for (uint32_t i = 0; i < n; ++i) ck_assert(bits_of(src[i]) == bits_of(dst[i]));
+            checked += n;
+            n = 0;
+        }
+    }
+    ck_assert_uint_gt(checked, 1000000u);
+    const float odd[] = {NAN, -0.0f, 0.0f, 1e-30f, -1e-30f, -2.0000002f, 0.5f, -3.0f, -87.0f, -100.0f, 88.0f, 100.0f, -1.0f, -2.0f};
+    for (uint32_t len = 0; len <= 13u; ++len)
+        for (uint32_t k = 0; k < sizeof odd / sizeof odd[0]; ++k)
+            for (uint32_t at = 0; at < len; ++at) {
+                float in[13], out[13];
+                for (uint32_t i = 0; i < len; ++i) in[i] = -0.01f * (float)(i + 1);
+                in[at] = odd[k];
+                amr_expf_batch(out, in, len);
+                for (uint32_t i = 0; i < len; ++i)
+                    ck_assert_msg(bits_of(out[i]) == bits_of(amr_expf(in[i])), "len %u, %a at %u", len,
+                                  (double)odd[k], at);
+            }
+}
+END_TEST
+
 START_TEST(rng_deterministic_and_uniform)
 {
     amr_rng_t a, b;
@@ -115,6 +161,115 @@ START_TEST(rng_deterministic_and_uniform)
     ck_assert_double_eq_tol(sum / 100000.0, 0.5, 0.005);
     amr_rng_seed(&b, 43);
     ck_assert(amr_rng_u32(&a) != amr_rng_u32(&b));
+}
+END_TEST
+
+/* --- the bounded cost --- */
+static uint32_t g_lcg = 12345u;
+static float frand(float lo, float hi)
+{
+    g_lcg = g_lcg * 1664525u + 1013904223u;
+    return lo + (hi - lo) * (float)(g_lcg >> 8) * (1.0f / 16777216.0f);
+}
+
+/* amr_path_cost_below's contract against amr_path_cost: the exact cost when
+ * it is below the bound, else a value in [bound, exact]. Random paths (K 1
+ * to 8) on the wall map with scattered cells, clearances 0 to 0.3 m, bounds
+ * around the exact cost (equal, one ulp either side, a bad segment's
+ * penalty above and below), 0, infinity and NaN (exact), with and without
+ * an objective. */
+START_TEST(path_cost_below_contract)
+{
+    amr_map_t m;
+    wall_map(&m);
+    for (int i = 0; i < 300; ++i) amr_map_set(&m, (int)frand(0.0f, MW), (int)frand(0.0f, MH), true);
+    amr_objective_t obj;
+    amr_objective_default(&obj);
+    obj.w_smooth = 0.5f;
+    const float clear[] = {0.0f, 0.05f, 0.15f, 0.3f};
+    const float penalty = amr_map_width_m(&m) + amr_map_height_m(&m);
+    uint32_t pruned = 0, exact_hits = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        amr_problem_t pr;
+        memset(&pr, 0, sizeof pr);
+        pr.map = &m;
+        pr.clearance = clear[trial % 4];
+        pr.waypoints = (uint16_t)(1 + trial % 8);
+        pr.objective = trial % 5 == 4 ? &obj : NULL;
+        float lo = pr.clearance + 1e-3f;
+        pr.start[0] = frand(lo, 10.0f - lo);
+        pr.start[1] = frand(lo, 8.0f - lo);
+        pr.goal[0] = frand(lo, 10.0f - lo);
+        pr.goal[1] = frand(lo, 8.0f - lo);
+        float wp[16];
+        for (uint16_t d = 0; d < 2u * pr.waypoints; ++d) wp[d] = frand(lo, (d & 1u) ? 8.0f - lo : 10.0f - lo);
+        amr_cost_terms_t t;
+        const float exact = amr_path_cost(&pr, wp, pr.waypoints, &t);
+        ck_assert(bits_of(exact) == bits_of(amr_path_cost(&pr, wp, pr.waypoints, NULL)));
+        const float bounds[] = {exact, nextafterf(exact, INFINITY), nextafterf(exact, 0.0f),
+                                exact - penalty, exact + penalty, exact - 0.5f * penalty,
+                                t.length, 0.0f, INFINITY, NAN, frand(0.0f, exact * 1.5f)};
+        for (size_t b = 0; b < sizeof bounds / sizeof bounds[0]; ++b) {
+            float v = amr_path_cost_below(&pr, wp, pr.waypoints, bounds[b]);
+            if (exact < bounds[b] || isnan(bounds[b])) {
+                ck_assert_msg(bits_of(v) == bits_of(exact), "trial %d bound %zu: %a, exact %a", trial, b,
+                              (double)v, (double)exact);
+                ++exact_hits;
+            } else {
+                ck_assert_msg(v >= bounds[b] && v <= exact, "trial %d bound %zu (%a): %a not in [bound, %a]",
+                              trial, b, (double)bounds[b], (double)v, (double)exact);
+                pruned += v != exact;
+            }
+        }
+    }
+    ck_assert_uint_gt(pruned, 1000u); /* the early stop is exercised */
+    ck_assert_uint_gt(exact_hits, 1000u);
+}
+END_TEST
+
+/* Inside real runs, every evaluation of PSO, CPSO, MCPSO and HFAMCPSO
+ * after the first keeps the contract against the personal best it was
+ * bounded by, so the bests are exact: pcost and gcost equal amr_path_cost
+ * of pbest and gbest after every step. FA's costs are exact. */
+START_TEST(bounded_evaluations_keep_bests_exact)
+{
+    amr_map_t m;
+    wall_map(&m);
+    amr_problem_t pr;
+    memset(&pr, 0, sizeof pr);
+    pr.map = &m;
+    pr.start[0] = 2.0f;
+    pr.start[1] = 2.0f;
+    pr.goal[0] = 8.0f;
+    pr.goal[1] = 2.0f;
+    pr.clearance = 0.15f;
+    pr.waypoints = 4;
+    amr_swarm_params_t p;
+    amr_swarm_params_default(&p, (amr_algo_t)_i);
+    p.particles = 20;
+    p.iterations = 40;
+    ck_assert_int_eq(amr_swarm_init(&g_sw, &pr, &p, NULL, 0), AMR_OK);
+    static float before[AMR_MAX_PARTICLES];
+    uint32_t below = 0, above = 0;
+    for (;;) {
+        memcpy(before, g_sw.pcost, sizeof before);
+        bool more = amr_swarm_step(&g_sw);
+        for (uint16_t i = 0; i < p.particles; ++i) {
+            float exact = amr_path_cost(&pr, g_sw.x[i], pr.waypoints, NULL);
+            if (exact < before[i] || p.algo == AMR_ALGO_FA) {
+                ck_assert(bits_of(g_sw.cost[i]) == bits_of(exact));
+                ++below;
+            } else {
+                ck_assert(g_sw.cost[i] >= before[i] && g_sw.cost[i] <= exact);
+                ++above;
+            }
+            ck_assert(bits_of(g_sw.pcost[i]) == bits_of(amr_path_cost(&pr, g_sw.pbest[i], pr.waypoints, NULL)));
+        }
+        ck_assert(bits_of(g_sw.gcost) == bits_of(amr_path_cost(&pr, g_sw.gbest, pr.waypoints, NULL)));
+        if (!more) break;
+    }
+    ck_assert_uint_gt(below, 0u);
+    if (p.algo != AMR_ALGO_FA) ck_assert_uint_gt(above, 0u);
 }
 END_TEST
 
@@ -487,6 +642,8 @@ static Suite *optim_suite(void)
     tcase_add_test(tm, logistic_map_sequence);
     tcase_add_test(tm, linear_decrease_eq8);
     tcase_add_test(tm, expf_logf_against_libm);
+    tcase_add_test(tm, expf_batch_bit_identical);
+    tcase_add_test(tm, path_cost_below_contract);
     tcase_add_test(tm, rng_deterministic_and_uniform);
     tcase_add_test(tm, map_init_errors);
     suite_add_tcase(s, tm);
@@ -503,6 +660,7 @@ static Suite *optim_suite(void)
     tcase_add_test(tr, fa_beta0_one_converges);
     tcase_add_test(tr, default_planner_near_optimal_on_wall);
     tcase_add_loop_test(tr, same_seed_same_answer_bit_for_bit, 0, AMR_ALGO_SWARM_COUNT);
+    tcase_add_loop_test(tr, bounded_evaluations_keep_bests_exact, 0, AMR_ALGO_SWARM_COUNT);
     tcase_add_test(tr, unreachable_goal_is_no_path);
     tcase_add_test(tr, bad_requests);
     suite_add_tcase(s, tr);
