@@ -4,6 +4,7 @@
 #include "amr/collide.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "amr/config.h"
 
@@ -164,11 +165,17 @@ static uint32_t lowest_bit(uint64_t w)
 
 /* The 64 bits from p on (bit j of the result: bit j of the little-endian
  * word). */
-static uint64_t load_word(const uint8_t *p)
+static inline uint64_t load_word(const uint8_t *p)
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint64_t w; /* one unaligned load */
+    memcpy(&w, p, sizeof w);
+    return w;
+#else
     return (uint64_t)p[0] | (uint64_t)p[1] << 8 | (uint64_t)p[2] << 16 | (uint64_t)p[3] << 24 |
            (uint64_t)p[4] << 32 | (uint64_t)p[5] << 40 | (uint64_t)p[6] << 48 |
            (uint64_t)p[7] << 56;
+#endif
 }
 
 /* The occupied blocks of the map's block summary among blocks bx0 .. bx1
