@@ -163,6 +163,20 @@ static uint32_t lowest_bit(uint64_t w)
 #endif
 }
 
+/* Index of the highest set bit of w != 0. */
+static uint32_t highest_bit(uint64_t w)
+{
+#if defined(__GNUC__)
+    return 63u - (uint32_t)__builtin_clzll(w);
+#else
+    uint32_t i = 0;
+    while (w >>= 1) {
+        ++i;
+    }
+    return i;
+#endif
+}
+
 /* The 64 bits from p on (bit j of the result: bit j of the little-endian
  * word). */
 static inline uint64_t load_word(const uint8_t *p)
@@ -185,7 +199,29 @@ static inline uint64_t load_word(const uint8_t *p)
 static uint32_t blocks_span(const amr_map_t *map, int32_t by, int32_t bx0, int32_t bx1,
                             int32_t *first, int32_t *last)
 {
-    const uint8_t *b = map->blocks + (uint32_t)by * (uint32_t)AMR_MAP_BLOCKS(map->width);
+    const uint32_t bw = (uint32_t)AMR_MAP_BLOCKS(map->width);
+    const uint32_t at = (uint32_t)by * bw + (uint32_t)bx0;
+    if (bx1 - bx0 < 8 && at + 8u <= bw * (uint32_t)AMR_MAP_BLOCKS(map->height)) {
+        /* The common case, without a branch per block: the (at most 8)
+         * bytes as one word, byte j of it block bx0 + j. */
+        uint32_t n = (uint32_t)(bx1 - bx0) + 1u;
+        uint64_t w = load_word(map->blocks + at);
+        w &= n == 8u ? ~(uint64_t)0 : ((uint64_t)1 << (8u * n)) - 1u;
+        if (w == 0u) {
+            return 0u;
+        }
+        uint64_t any = w | (w >> 4); /* bit 8j of any: byte j is not 0 */
+        any |= any >> 2;
+        any |= any >> 1;
+        any &= 0x0101010101010101u;
+        *first = bx0 + (int32_t)(lowest_bit(any) >> 3);
+        *last = bx0 + (int32_t)(highest_bit(any) >> 3);
+        uint64_t rows = w | (w >> 32);
+        rows |= rows >> 16;
+        rows |= rows >> 8;
+        return (uint32_t)(rows & 0xFFu);
+    }
+    const uint8_t *b = map->blocks + (uint32_t)by * bw;
     uint32_t rows = 0;
     int32_t i = bx0;
     if (bx1 - bx0 >= 8) {
