@@ -203,6 +203,14 @@ def fmt_ms(v: float) -> str:
     return "-" if not math.isfinite(v) else f"{v:.2f}"
 
 
+def cost_instr(inc: dict[str, int]) -> int:
+    """Inclusive instructions of the cost evaluations: amr_path_cost and
+    amr_path_cost_below (the swarm's bounded evaluations) share one pass,
+    path_cost, whose count is theirs together when it is not inlined."""
+    return max(inc.get("path_cost", 0),
+               inc.get("amr_path_cost", 0) + inc.get("amr_path_cost_below", 0))
+
+
 def split_instr(cg: dict | None, evaluations: int) -> tuple[str, ...]:
     """Total, cost evaluations, collision checker, optimizer's own arithmetic,
     coarse search, refinement, per evaluation."""
@@ -210,7 +218,7 @@ def split_instr(cg: dict | None, evaluations: int) -> tuple[str, ...]:
         return ("-",) * 7
     inc = cg["incl"]
     total = cg["total"]
-    cost = inc.get("amr_path_cost", 0)
+    cost = cost_instr(inc)
     coll = inc.get("amr_segment_violations", 0)
     opt = inc.get("amr_swarm_run", 0) + inc.get("amr_ga_run", 0)
     own = fmt_int(opt - cost) if opt else "0"
@@ -238,7 +246,7 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
              "*process* is the whole `amr_sim plan` process (start-up, map load, plan, JSON); "
              "*plan* is the in-process plan time it reports (plan_ms). Instructions: the "
              "whole process under callgrind; *cost* the swarm's cost evaluations "
-             "(amr_path_cost, inclusive), *collision* every call of the collision checker "
+             "(amr_path_cost and the swarm's bounded amr_path_cost_below, inclusive), *collision* every call of the collision checker "
              "(amr_segment_violations, from the cost, the search, the refinement and the "
              "final check), *optimizer* the swarm's or GA's own arithmetic (its run minus "
              "the cost evaluations: moves, random numbers, exponentials), *search* the "
@@ -324,7 +332,7 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
             js = r["json"]
             ev = int(js.get("evaluations", 0))
             cg = r.get("cg")
-            per = f"{cg['incl'].get('amr_path_cost', 0) / ev:,.0f}" if cg and ev else "-"
+            per = f"{cost_instr(cg['incl']) / ev:,.0f}" if cg and ev else "-"
             lines.append(f"| {r['n']} | {'paper' if r['paper'] else 'default'} | {ev} | "
                          f"{fmt_ms(r['plan_ms'])} | {fmt_int(cg['total']) if cg else '-'} | {per} |")
         for paper in (False, True):
@@ -337,14 +345,17 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
                     text += f", instructions ∝ N^{ei:.2f}"
                 lines.append(text + ".")
     lines += ["", "## What grows how", "",
-              "- One cost evaluation is one exact collision check per segment. A check walks the "
-              "rows of the segment's band (|Δy| / res + 2 c / res + 1 rows), a few dozen "
-              "instructions a row, and decides the occupied cells it meets (those whose centre is "
-              "near enough to the segment a word at a time); so it grows with the segment's "
-              "extent in cells, not with the map's area. On the host, a segment that stays more "
-              "than about c + 1 cell from every occupied cell is answered first by a few steps "
-              "along the map's clearance field (most of the free ones on Case A), without its "
-              "band.",
+              "- One cost evaluation is at most one exact collision check per segment. A check "
+              "walks the rows of the segment's band (|Δy| / res + 2 c / res + 1 rows) that hold "
+              "an occupied cell (the block summary's row masks), a few dozen instructions a row, "
+              "and decides the occupied cells it meets (those whose centre is near enough to the "
+              "segment a word at a time); so it grows with the segment's extent in cells, not "
+              "with the map's area. On the host, a segment that stays more than about c + 1 cell "
+              "from every occupied cell is answered first by a few steps along the map's "
+              "clearance field (most of the free ones on Case A), without its band. PSO, CPSO, "
+              "MCPSO and HFAMCPSO evaluations after the first stop as soon as the cost is proven "
+              "not to beat the particle's best (amr_path_cost_below): before any check when the "
+              "length alone reaches it, else at the first segment whose violations reach it.",
               "- A swarm plan makes particles × (iterations + 1) evaluations of K + 1 segments "
               "each (the default pipeline adds the coarse search and the refinement, a fixed "
               "part). The instructions per evaluation fall as the swarm grows (more of its "

@@ -46,6 +46,22 @@ Ir                    file:function
     assert bench_core.split_instr(None, 5) == ("-",) * 7
 
 
+def test_cost_counts_the_bounded_evaluations_too():
+    # the swarm's evaluations after the first go through amr_path_cost_below;
+    # both public functions share path_cost, which holds their sum when it is
+    # a function of its own
+    inc = {"amr_path_cost": 1_000_000, "amr_path_cost_below": 29_000_000}
+    assert bench_core.cost_instr(inc) == 30_000_000
+    inc["path_cost"] = 29_900_000  # the two wrappers' own calls on top
+    assert bench_core.cost_instr(inc) == 30_000_000
+    inc["path_cost"] = 30_000_000
+    assert bench_core.cost_instr(inc) == 30_000_000
+    cg = {"total": 40_000_000, "incl": {"amr_path_cost": 1_000_000, "amr_path_cost_below": 29_000_000,
+                                        "amr_swarm_run": 38_000_000}}
+    assert bench_core.split_instr(cg, 5000)[1:4] == ("30,000,000", "0", "8,000,000")
+    assert bench_core.cost_instr({}) == 0
+
+
 @pytest.mark.parametrize("cells", [64, 256])
 def test_rooms_map_is_a_real_problem(cells):
     gmap, start, goal = bench_core.rooms_map(cells)
