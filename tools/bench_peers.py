@@ -351,16 +351,26 @@ PYSWARMS_OPTIONS = {"c1": 1.49618, "c2": 1.49618, "w": 0.7298}
 def run_pyswarms(peer: PeerProblem, p: Problem, seed: int, iters: int, pop: int) -> Run:
     """pyswarms GlobalBestPSO on our C cost (batch call: the whole swarm per iteration)."""
     import logging
-    import pyswarms as ps
-    logging.getLogger("pyswarms").setLevel(logging.ERROR)
+    import tempfile
     lo, hi = peer.bounds()
     np.random.seed(seed)
     e0 = peer.evaluations()
-    t0 = time.perf_counter()
-    opt = ps.single.GlobalBestPSO(n_particles=pop, dimensions=peer.dim,
-                                  options=dict(PYSWARMS_OPTIONS), bounds=(lo, hi))
-    _, pos = opt.optimize(peer.cost_batch, iters=iters, verbose=False)
-    ms = (time.perf_counter() - t0) * 1e3
+    # pyswarms opens "report.log" in the working directory when it is first
+    # imported (and again for each optimizer): give it a scratch one, so
+    # nothing is left in the checkout
+    here = os.getcwd()
+    with tempfile.TemporaryDirectory(prefix="pyswarms-") as scratch:
+        os.chdir(scratch)
+        try:
+            import pyswarms as ps
+            logging.getLogger("pyswarms").setLevel(logging.ERROR)
+            t0 = time.perf_counter()
+            opt = ps.single.GlobalBestPSO(n_particles=pop, dimensions=peer.dim,
+                                          options=dict(PYSWARMS_OPTIONS), bounds=(lo, hi))
+            _, pos = opt.optimize(peer.cost_batch, iters=iters, verbose=False)
+            ms = (time.perf_counter() - t0) * 1e3
+        finally:
+            os.chdir(here)
     evals = peer.evaluations() - e0
     c, ln, bad, _ = peer.cost_terms(np.asarray(pos))
     return Run("pyswarms GlobalBestPSO", p.name, seed, ms, cost=c, length=ln, feasible=bad == 0,

@@ -196,11 +196,14 @@ def test_mealpy_minimises_our_cost(peer_lib: bp.PeerLib) -> None:
 
 
 @pytest.mark.skipif(not _has("pyswarms"), reason="pyswarms not installed (make bench-peers)")
-def test_pyswarms_minimises_our_cost(peer_lib: bp.PeerLib) -> None:
+def test_pyswarms_minimises_our_cost(peer_lib: bp.PeerLib, tmp_path, monkeypatch) -> None:
     p = bp.load_problem("case_a")
+    monkeypatch.chdir(tmp_path)
     with _open(peer_lib, CASE_A, 6) as peer:
         r = bp.run_pyswarms(peer, p, 1, iters=3, pop=4)
         assert r.evaluations == 12 and math.isfinite(r.cost)
+    assert os.getcwd() == str(tmp_path)
+    assert not os.path.exists(tmp_path / "report.log")  # pyswarms' log went to a scratch dir
 
 
 def _peers_ompl() -> str | None:
