@@ -644,6 +644,15 @@ def versions() -> dict[str, str]:
     out = {"numpy": np.__version__}
     for mod in ("mealpy", "pyswarms", "ompl"):
         try:
+            if mod == "pyswarms":
+                # not imported here: its import opens report.log in the working
+                # directory (run_pyswarms imports it in a scratch one)
+                import importlib.metadata
+                import importlib.util
+                if importlib.util.find_spec(mod) is None:
+                    continue
+                out[mod] = importlib.metadata.version(mod)
+                continue
             m = __import__(mod)
             out[mod] = str(getattr(m, "__version__", "?"))
         except Exception:  # noqa: BLE001 - any import failure means "not installed"
