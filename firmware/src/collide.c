@@ -576,8 +576,8 @@ static bool middle_mask(const seg_cells_t *g, int32_t iy, int32_t cx0, int32_t x
  * in row iy the candidates are x in [x0 + k iy + klo, x0 + k iy + khi]
  * cut to [xlo, xhi] (xlo > -1); bit .. end (inclusive) is what is left of
  * the present row. With a row mask other than 0xFF the walk stays within
- * one block row and passes over the rows the mask shows free. Maps of at least 8 bytes: words are read whole from
- * bits[min(byte, nbytes - 8)]. */
+ * one block row and passes over the rows the mask shows free. Maps of at
+ * least 8 bytes: words are read whole from bits[min(byte, nbytes - 8)]. */
 typedef struct {
     const uint8_t *bits;
     uint32_t nbytes, w;
