@@ -41,9 +41,9 @@ static void node_pos(const amr_search_t *s, uint16_t id, float *x, float *y)
     }
     const amr_map_t *m = p->map;
     uint32_t bx = id % s->bw, by = id / s->bw;
-    uint32_t o = s->offset[id], g = sub_side(s->f);
-    uint32_t cx = bx * s->f + sub_offset(s->f, o % g) - s->shift;
-    uint32_t cy = by * s->f + sub_offset(s->f, o / g) - s->shift;
+    uint32_t o = s->offset[id];
+    uint32_t cx = bx * s->f + s->cand_x[o] - s->shift;
+    uint32_t cy = by * s->f + s->cand_y[o] - s->shift;
     *x = m->origin_x + ((float)cx + 0.5f) * m->resolution;
     *y = m->origin_y + ((float)cy + 0.5f) * m->resolution;
 }
@@ -146,35 +146,48 @@ static void choose_nodes(amr_search_t *s)
 {
     const amr_map_t *m = s->prob->map;
     const float c = s->prob->clearance;
+    const uint32_t g = sub_side(s->f), n = g * g;
+    const float ccx = ((float)s->f) * 0.5f; /* block centre in cells */
+    /* Each block's node is the free candidate cell nearest the block
+     * centre, the first in scan order among equals. The candidates are the
+     * same in every block, so they are sorted once by (distance, scan
+     * order) and each block takes the first free one: the same choice with
+     * one point check for a free block. */
+    uint8_t order[SUB_MAX * SUB_MAX];
+    float key[SUB_MAX * SUB_MAX];
+    for (uint32_t k = 0; k < n; ++k) {
+        s->cand_x[k] = (uint16_t)sub_offset(s->f, k % g);
+        s->cand_y[k] = (uint16_t)sub_offset(s->f, k / g);
+        float dx = (float)s->cand_x[k] + 0.5f - ccx;
+        float dy = (float)s->cand_y[k] + 0.5f - ccx;
+        float d2 = dx * dx + dy * dy;
+        uint32_t j = k;
+        while (j > 0 && key[j - 1] > d2) { /* stable: equals keep scan order */
+            key[j] = key[j - 1];
+            order[j] = order[j - 1];
+            --j;
+        }
+        key[j] = d2;
+        order[j] = (uint8_t)k;
+    }
     for (uint32_t by = 0; by < s->bh; ++by) {
         for (uint32_t bx = 0; bx < s->bw; ++bx) {
-            uint32_t id = by * s->bw + bx;
-            float ccx = ((float)s->f) * 0.5f; /* block centre in cells */
-            float best = 1e30f;
             uint8_t pick = 0xFFu;
-            /* Try the cells in order of distance to the block centre; the
-             * first free one wins (ties: scan order). */
-            const uint32_t g = sub_side(s->f);
-            for (uint32_t k = 0; k < g * g; ++k) {
-                uint32_t ox = sub_offset(s->f, k % g), oy = sub_offset(s->f, k / g);
+            for (uint32_t i = 0; i < n && pick == 0xFFu; ++i) {
+                uint32_t k = order[i];
+                uint32_t ox = s->cand_x[k], oy = s->cand_y[k];
                 uint32_t cx = bx * s->f + ox - s->shift, cy = by * s->f + oy - s->shift;
                 if (bx * s->f + ox < s->shift || by * s->f + oy < s->shift || cx >= m->width ||
-                    cy >= m->height) {
-                    continue;
-                }
-                float dx = (float)ox + 0.5f - ccx, dy = (float)oy + 0.5f - ccx;
-                float d2 = dx * dx + dy * dy;
-                if (!(d2 < best) || amr_map_occupied(m, (int32_t)cx, (int32_t)cy)) {
+                    cy >= m->height || amr_map_occupied(m, (int32_t)cx, (int32_t)cy)) {
                     continue;
                 }
                 float x = m->origin_x + ((float)cx + 0.5f) * m->resolution;
                 float y = m->origin_y + ((float)cy + 0.5f) * m->resolution;
                 if (amr_point_free(m, x, y, c)) {
-                    best = d2;
                     pick = (uint8_t)k;
                 }
             }
-            s->offset[id] = pick;
+            s->offset[bx + by * s->bw] = pick;
         }
     }
 }

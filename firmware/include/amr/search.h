@@ -27,6 +27,7 @@ typedef struct {
     uint16_t heap_pos[AMR_SEARCH_MAX_NODES + 2];
     uint16_t heap[AMR_SEARCH_MAX_NODES + 2];
     uint8_t offset[AMR_SEARCH_MAX_NODES]; /* node cell within its block; 0xFF none */
+    uint16_t cand_x[256], cand_y[256]; /* candidate k's cell offsets in its block */
     uint8_t closed[AMR_SEARCH_MAX_NODES + 2];
     uint16_t heap_len;
     uint16_t bw, bh;      /* blocks along x, y */
