@@ -154,7 +154,7 @@ static void choose_nodes(amr_search_t *s)
      * order) and each block takes the first free one: the same choice with
      * one point check for a free block. */
     uint8_t order[SUB_MAX * SUB_MAX];
-    float key[SUB_MAX * SUB_MAX];
+    float rank[SUB_MAX * SUB_MAX]; /* squared distance to the block centre */
     for (uint32_t k = 0; k < n; ++k) {
         s->cand_x[k] = (uint16_t)sub_offset(s->f, k % g);
         s->cand_y[k] = (uint16_t)sub_offset(s->f, k / g);
@@ -162,12 +162,12 @@ static void choose_nodes(amr_search_t *s)
         float dy = (float)s->cand_y[k] + 0.5f - ccx;
         float d2 = dx * dx + dy * dy;
         uint32_t j = k;
-        while (j > 0 && key[j - 1] > d2) { /* stable: equals keep scan order */
-            key[j] = key[j - 1];
+        while (j > 0 && rank[j - 1] > d2) { /* stable: equals keep scan order */
+            rank[j] = rank[j - 1];
             order[j] = order[j - 1];
             --j;
         }
-        key[j] = d2;
+        rank[j] = d2;
         order[j] = (uint8_t)k;
     }
     for (uint32_t by = 0; by < s->bh; ++by) {
