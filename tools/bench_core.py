@@ -267,12 +267,18 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
                      + " | ".join(cols) + f" | {r['rss_kib']} |")
     hf = {r["paper"]: r for r in case_rows if r["algo"] == "hfamcpso"}
     if hf:
-        lines += ["", "Issue 9 targets for HFAMCPSO at 50 x 100 on Case A: median plan under 5 ms "
-                  "on one core, whole process under 100 ms:", ""]
-        for paper, r in sorted(hf.items()):
+        lines += ["", "Issue 9 target for HFAMCPSO at the paper's budget (50 particles x 100 "
+                  "iterations, paper mode) on Case A: median plan under 5 ms on one core, whole "
+                  "process under 100 ms. The default pipeline spends the same swarm budget plus a "
+                  "lattice search and a refinement; it is measured against the same numbers for "
+                  "scale:", ""]
+        for paper, r in sorted(hf.items(), reverse=True):
             ok = r["plan_ms"] < 5.0 and r["wall_ms"] < 100.0
-            lines.append(f"- {'paper' if paper else 'default'} mode: plan {fmt_ms(r['plan_ms'])} ms, "
-                         f"process {fmt_ms(r['wall_ms'])} ms: **{'met' if ok else 'not met'}**")
+            what = ("paper mode (the target)" if paper else
+                    "default pipeline (search + swarm + refinement)")
+            lines.append(f"- {what}: plan {fmt_ms(r['plan_ms'])} ms, "
+                         f"process {fmt_ms(r['wall_ms'])} ms: "
+                         f"{'within' if ok else 'not within'} 5 ms / 100 ms")
     if ws:
         lines += ["", "## Fixed memory", "",
                   "The planner's workspaces are sized at build time (amr/config.h); "
