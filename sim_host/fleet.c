@@ -308,6 +308,19 @@ static void sync_remote(fleet_t *f, fleet_robot_t *me, uint64_t t_us, double tim
     }
 }
 
+void fleet_print_objective(const amr_objective_t *o, const amr_map_t *map, float c,
+                           const float *xy, uint32_t n)
+{
+    amr_objective_terms_t t;
+    amr_objective_terms(o, map, c, xy, n, &t);
+    printf(", \"objective\": {\"weights\": {\"length\": %.9g, \"clearance\": %.9g, "
+           "\"smooth\": %.9g, \"energy\": %.9g}, \"terms\": {\"length\": %.9g, "
+           "\"clearance\": %.9g, \"smooth\": %.9g, \"energy\": %.9g}, \"value\": %.9g}",
+           (double)o->w_length, (double)o->w_clearance, (double)o->w_smooth, (double)o->w_energy,
+           (double)t.length, (double)t.clearance, (double)t.smooth, (double)t.energy,
+           (double)amr_objective_value(o, &t));
+}
+
 static void print_robot_json(const fleet_robot_t *r, const amr_mission_t *m, float c)
 {
     const amr_plan_result_t *pr = &m->plan;

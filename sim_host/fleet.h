@@ -4,6 +4,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "amr/map.h"
 #include "amr/objective.h"
 
 /* amr_sim run --scenario FILE [--robot ID]: every robot of a scenario file
@@ -15,5 +16,10 @@ int cmd_fleet(int argc, char **argv);
  * msg otherwise. */
 bool fleet_parse_cost(const char *opt, const char *spec, amr_objective_t *o, char *msg,
                       size_t len);
+
+/* Prints `, "objective": {"weights": {...}, "terms": {...}, "value": v}`
+ * for the polyline xy (n points) at clearance c: the JSON of a --cost run. */
+void fleet_print_objective(const amr_objective_t *o, const amr_map_t *map, float c,
+                           const float *xy, uint32_t n);
 
 #endif

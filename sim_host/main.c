@@ -9,6 +9,7 @@
 
 #include "amr/collide.h"
 #include "amr/planner.h"
+#include "fleet.h"
 #include "options.h"
 #include "planners.h"
 #include "bench.h"
@@ -51,6 +52,10 @@ static const char k_plan_help[] =
     "  --paper           the paper-faithful optimizer: random initialisation,\n"
     "                    Table 2 parameters, no seeding and no refinement\n"
     "  --history         add \"history\": best cost after each iteration\n"
+    "  --cost SPEC       objective of the swarm planners and ga instead of the\n"
+    "                    length, e.g. length=1,energy=30 (terms: length,\n"
+    "                    clearance, smooth, energy; docs/equations.md); adds\n"
+    "                    \"objective\": its weights, the path's terms and value\n"
     "  -h, --help        this text\n"
     "\n"
     "exit status: 0 path found, 2 no path found, 1 bad input or usage\n";
@@ -87,6 +92,9 @@ static void print_plan_json(const options_t *o, const host_result_t *r, bool his
             printf("%s%.9g", i ? ", " : "", (double)g_history[i]);
         }
         printf("]");
+    }
+    if (o->have_cost) {
+        fleet_print_objective(&o->objective, req->map, req->clearance, r->path, r->n);
     }
     printf("}\n");
 }

@@ -7,6 +7,7 @@
 
 #include "amr/collide.h"
 #include "cli.h"
+#include "fleet.h"
 #include "planners.h"
 
 static const char *k_prog = "amr_sim";
@@ -98,6 +99,9 @@ int parse_options(int argc, char **argv, options_t *o, const char *help, opt_mod
         } else if (strcmp(a, "--waypoints") == 0 && mode != OPT_DEMO) {
             ok = cli_uint(a, v, 1, AMR_MAX_WAYPOINTS, &u, msg, sizeof msg);
             o->req.waypoints = (uint16_t)u;
+        } else if (strcmp(a, "--cost") == 0 && mode != OPT_DEMO) {
+            ok = fleet_parse_cost(a, v, &o->objective, msg, sizeof msg);
+            o->have_cost = ok;
         } else if (strcmp(a, "--log") == 0 && mode == OPT_RUN) {
             o->log = v;
         } else if (strcmp(a, "--lcm-url") == 0 && mode == OPT_RUN) {
@@ -133,6 +137,16 @@ int parse_options(int argc, char **argv, options_t *o, const char *help, opt_mod
     if (!o->have_start || !o->have_goal) {
         return usage_error(o->have_start ? "missing --goal X,Y (see --help)"
                                          : "missing --start X,Y (see --help)");
+    }
+    if (o->have_cost) {
+        amr_algo_t swarm;
+        if (amr_algo_parse(o->algo, &swarm) != AMR_OK) {
+            snprintf(msg, sizeof msg,
+                     "--cost: %s plans for length only (--cost applies to pso, cpso, mcpso, fa, "
+                     "hfamcpso and ga)", o->algo);
+            return usage_error(msg);
+        }
+        o->req.objective = &o->objective;
     }
     o->req.start[0] = o->start[0];
     o->req.start[1] = o->start[1];

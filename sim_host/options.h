@@ -5,6 +5,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "amr/objective.h"
 #include "amr/planner.h"
 #include "faults.h"
 #include "map_load.h"
@@ -21,6 +22,8 @@ typedef struct {
     amr_plan_request_t req;
     const char *algo;        /* any name host_plan knows (planners.h) */
     bool history;
+    bool have_cost;          /* --cost SPEC: req.objective points at objective */
+    amr_objective_t objective;
     uint32_t seeds;
     /* run */
     const char *log;

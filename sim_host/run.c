@@ -31,7 +31,8 @@ static const char k_run_help[] =
     "driven_collision_free, ...\n"
     "\n"
     "options: those of 'amr_sim plan' (--algo, --seed, --clearance, --particles,\n"
-    "  --iterations, --waypoints, --paper), and\n"
+    "  --iterations, --waypoints, --paper, --cost: the summary's \"objective\" is\n"
+    "  the planned path's at the planning clearance), and\n"
     "  --heading TH      initial heading, rad (default: aligned with the path)\n"
     "  --tracker-gain G  fraction of the pose error corrected per period, (0, 1];\n"
     "                    default 1 (deadbeat, exact on the noise-free plant);\n"
@@ -226,6 +227,10 @@ int cmd_run(int argc, char **argv)
     sim_faults_json(&o.faults, fj, sizeof fj);
     printf(", \"replans\": %u, \"faults\": %s, \"commands_dropped\": %u, \"watchdog_trips\": %u",
            (unsigned)g_mission.replans, fj, (unsigned)hal.cmds_dropped, (unsigned)hal.watchdog_trips);
+    if (o.have_cost) {
+        fleet_print_objective(&o.objective, &hm.map, o.req.clearance + cfg.tracking_margin, pr->path,
+                              pr->n_points);
+    }
     printf(", \"telemetry_events\": %llu, \"telemetry_errors\": %llu}\n",
            (unsigned long long)out.events, (unsigned long long)(out.errors + g_mission.telemetry_errors));
     bool log_ok = lcm_out_close(&out);

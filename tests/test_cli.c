@@ -204,6 +204,54 @@ START_TEST(run_fault_options)
 }
 END_TEST
 
+/* The number after "key": in g_out, from position from on. */
+static double json_num(const char *from, const char *key)
+{
+    const char *p = strstr(from, key);
+    ck_assert_msg(p != NULL, "missing %s in %s", key, g_out);
+    return strtod(p + strlen(key), NULL);
+}
+
+/* --cost on plan and run: the objective's weights, the path's terms and a
+ * value that is their weighted sum; refused for the grid baselines, bad
+ * weights and terms named in the message; absent without --cost. */
+START_TEST(plan_and_run_with_cost)
+{
+    write_maps();
+    const char *base = "plan " MAP " --start 0.5,0.5 --goal 3.5,0.5 --seed 2";
+    char args[1024];
+    snprintf(args, sizeof args, "%s --cost length=1,smooth=0.5,energy=30", base);
+    ck_assert_int_eq(run(args), 0);
+    const char *obj = strstr(g_out, "\"objective\": {\"weights\": {");
+    ck_assert_msg(obj != NULL, "no objective in %s", g_out);
+    ck_assert_double_eq(json_num(obj, "\"length\": "), 1.0);
+    ck_assert_double_eq(json_num(obj, "\"smooth\": "), 0.5);
+    ck_assert_double_eq(json_num(obj, "\"energy\": "), 30.0);
+    const char *terms = strstr(obj, "\"terms\": {");
+    ck_assert(terms != NULL);
+    double len = json_num(terms, "\"length\": "), sm = json_num(terms, "\"smooth\": ");
+    double en = json_num(terms, "\"energy\": "), value = json_num(terms, "\"value\": ");
+    ck_assert_double_eq_tol(len, json_num(g_out, "\"length\": "), 1e-6);
+    ck_assert_double_eq_tol(value, len + 0.5 * sm + 30.0 * en, 1e-5 * value);
+    ck_assert(sm > 0.0 && en > 0.0); /* around the wall: turns, so both terms */
+    ck_assert_int_eq(run(base), 0);
+    ck_assert(strstr(g_out, "\"objective\"") == NULL);
+    snprintf(args, sizeof args, "%s --algo ga --cost clearance=1", base);
+    ck_assert_int_eq(run(args), 0);
+    ck_assert(strstr(g_out, "\"objective\": {") != NULL);
+    snprintf(args, sizeof args, "run " MAP " --start 0.5,0.5 --goal 3.5,0.5 --lcm-url none --cost energy=30");
+    ck_assert_int_eq(run(args), 0);
+    ck_assert(strstr(g_out, "\"objective\": {\"weights\": {\"length\": 1") != NULL);
+    bad("plan " MAP " --start 0.5,0.5 --goal 3.5,0.5 --algo astar --cost energy=1", "--cost", "astar");
+    bad("plan " MAP " --start 0.5,0.5 --goal 3.5,0.5 --cost energy=-1", "--cost", "negative");
+    bad("plan " MAP " --start 0.5,0.5 --goal 3.5,0.5 --cost wiggle=1", "--cost", "wiggle");
+    bad("plan " MAP " --start 0.5,0.5 --goal 3.5,0.5 --cost length=0", "--cost", "no positive weight");
+    bad("run " MAP " --start 0.5,0.5 --goal 3.5,0.5 --cost energy", "--cost", "name=value");
+    ck_assert_int_eq(run("plan --help"), 0);
+    ck_assert(strstr(g_out, "--cost SPEC") != NULL);
+}
+END_TEST
+
 static Suite *cli_suite(void)
 {
     Suite *s = suite_create("cli");
@@ -216,6 +264,7 @@ static Suite *cli_suite(void)
     tcase_add_test(t, bad_inputs_exit_1_with_one_line);
     tcase_add_test(t, help_exit_0);
     tcase_add_test(t, run_fault_options);
+    tcase_add_test(t, plan_and_run_with_cost);
     suite_add_tcase(s, t);
     return s;
 }
