@@ -7,6 +7,7 @@
 #include "amr/collide.h"
 #include "amr/config.h"
 #include "amr/mathf.h"
+#include "amr/trajectory.h"
 
 void amr_objective_default(amr_objective_t *o)
 {
@@ -107,60 +108,23 @@ static float leg_energy(const amr_objective_t *o, float rm, float len)
     return rm * rm * o->a_max * vp;
 }
 
-/* trajectory.c's test of a fillet arc (centre, radius R, from angle a0
- * sweeping da), repeated here so that the energy term sees the radius the
- * trajectory will use: the inscribed chords, ARC_CHORD_ANGLE apart, must be
- * free at c + their sagitta + that of the chords the robot drives. */
-#define ARC_CHORD_ANGLE 0.15f
-static bool arc_free(const amr_objective_t *o, const amr_map_t *map, float c, float cx,
-                     float cy, float R, float a0, float da)
-{
-    uint32_t m = (uint32_t)(fabsf(da) / ARC_CHORD_ANGLE) + 1u;
-    float step = da / (float)m;
-    float sag = R * (1.0f - amr_cosf(0.5f * step));
-    float wheel_max = 0.5f * o->w_max * o->robot.L;
-    float v_arc = wheel_max / (1.0f + 0.5f * o->robot.L / R);
-    if (v_arc > o->v_max) v_arc = o->v_max;
-    float drive_angle = v_arc * o->ts / R;
-    if (drive_angle > AMR_PI_F) drive_angle = AMR_PI_F;
-    sag += R * (1.0f - amr_cosf(0.5f * drive_angle));
-    float px = cx + R * amr_cosf(a0), py = cy + R * amr_sinf(a0);
-    for (uint32_t k = 1; k <= m; ++k) {
-        float a = a0 + step * (float)k;
-        float qx = cx + R * amr_cosf(a), qy = cy + R * amr_sinf(a);
-        if (!amr_segment_free(map, px, py, qx, qy, c + sag)) {
-            return false;
-        }
-        px = qx;
-        py = qy;
-    }
-    return true;
-}
-
 /* The fillet radius trajectory.c gives the vertex (vx, vy) entered on
- * heading h_in and turning by dth (signed): r0 (already capped by the
- * segments) halved until the arc is free; 0 when none of at least
- * AMR_OBJECTIVE_MIN_FILLET is (a sharp corner). Without a map: r0. */
+ * heading h_in and turning by dth (signed): amr_traj_fillet_radius with
+ * this objective's robot and limits. Without a map: r0, or 0 below
+ * AMR_OBJECTIVE_MIN_FILLET. */
 static float fillet_radius(const amr_objective_t *o, const amr_map_t *map, float c, float vx,
                            float vy, float h_in, float dth, float r0)
 {
     if (map == NULL) {
         return r0 >= AMR_OBJECTIVE_MIN_FILLET ? r0 : 0.0f;
     }
-    float a = fabsf(dth);
-    float half_tan = amr_sinf(0.5f * a) / amr_cosf(0.5f * a);
-    float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
-    float sgn = dth > 0.0f ? 1.0f : -1.0f;
-    for (float r = r0; r >= AMR_OBJECTIVE_MIN_FILLET; r *= 0.5f) {
-        float dd = r * half_tan;
-        float t1x = vx - dd * ux, t1y = vy - dd * uy;
-        float cx = t1x - sgn * r * uy, cy = t1y + sgn * r * ux;
-        float a0 = amr_atan2f(t1y - cy, t1x - cx);
-        if (arc_free(o, map, c, cx, cy, r, a0, dth)) {
-            return r;
-        }
-    }
-    return 0.0f;
+    amr_traj_limits_t lim;
+    amr_traj_limits_default(&lim);
+    lim.wheel_max = 0.5f * o->w_max * o->robot.L;
+    lim.L = o->robot.L;
+    lim.v_max = o->v_max;
+    lim.ts = o->ts;
+    return amr_traj_fillet_radius(map, c, vx, vy, h_in, dth, r0, &lim);
 }
 
 /* The terms, the clearance term on map_c (NULL: 0) and the fillets checked

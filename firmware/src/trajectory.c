@@ -7,7 +7,6 @@
 #include "amr/collide.h"
 #include "amr/mathf.h"
 
-#define MIN_FILLET 0.005f   /* m: below this a corner stays sharp */
 #define ARC_CHORD_ANGLE 0.15f /* rad per chord of the inscribed check polyline */
 
 void amr_traj_limits_default(amr_traj_limits_t *lim)
@@ -54,6 +53,24 @@ static bool arc_free(const amr_map_t *map, float c, float cx, float cy, float R,
         py = qy;
     }
     return true;
+}
+
+float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, float h_in,
+                             float dth, float r0, const amr_traj_limits_t *lim)
+{
+    float half_tan = amr_sinf(0.5f * fabsf(dth)) / amr_cosf(0.5f * fabsf(dth));
+    float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
+    float sgn = dth > 0.0f ? 1.0f : -1.0f;
+    for (float r = r0; r >= AMR_TRAJ_MIN_FILLET; r *= 0.5f) {
+        float dd = r * half_tan;
+        float t1x = vx - dd * ux, t1y = vy - dd * uy;
+        float cx = t1x - sgn * r * uy, cy = t1y + sgn * r * ux; /* left normal for CCW */
+        float a0 = amr_atan2f(t1y - cy, t1x - cx);
+        if (arc_free(map, c, cx, cy, r, a0, dth, lim)) {
+            return r;
+        }
+    }
+    return 0.0f;
 }
 
 static void add_piece(amr_traj_t *tr, amr_piece_kind_t kind, float x0, float y0, float h0,
@@ -225,19 +242,8 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
         if (fout * seglen[i] < dmax) dmax = fout * seglen[i];
         float r = lim->fillet_max;
         if (r * half_tan > dmax) r = dmax / half_tan;
-        for (; r >= MIN_FILLET; r *= 0.5f) {
-            float dd = r * half_tan;
-            float ux = amr_cosf(head[i - 1]), uy = amr_sinf(head[i - 1]);
-            float t1x = pts[2 * i] - dd * ux, t1y = pts[2 * i + 1] - dd * uy;
-            float sgn = dth > 0.0f ? 1.0f : -1.0f;
-            float cx = t1x - sgn * r * uy, cy = t1y + sgn * r * ux; /* left normal for CCW */
-            float a0 = amr_atan2f(t1y - cy, t1x - cx);
-            if (arc_free(map, c, cx, cy, r, a0, dth, lim)) {
-                d[i] = dd;
-                R[i] = r;
-                break;
-            }
-        }
+        R[i] = amr_traj_fillet_radius(map, c, pts[2 * i], pts[2 * i + 1], head[i - 1], dth, r, lim);
+        d[i] = R[i] * half_tan;
         if (R[i] == 0.0f) {
             tr->sharp_corners++;
         }

@@ -58,6 +58,7 @@
 #include "amr/err.h"
 #include "amr/kinematics.h"
 #include "amr/map.h"
+#include "amr/trajectory.h"
 
 typedef struct amr_objective {
     float w_length;      /* per m (1: Eq. 6) */
@@ -73,7 +74,7 @@ typedef struct amr_objective {
 } amr_objective_t;
 
 /* Below this fillet radius (m) the trajectory keeps a corner sharp. */
-#define AMR_OBJECTIVE_MIN_FILLET 0.005f
+#define AMR_OBJECTIVE_MIN_FILLET AMR_TRAJ_MIN_FILLET
 
 typedef struct {
     float length, clearance, smooth, energy;

@@ -49,6 +49,20 @@ typedef struct {
  * ts 0.2. */
 void amr_traj_limits_default(amr_traj_limits_t *lim);
 
+/* Below this fillet radius (m) a corner stays sharp. */
+#define AMR_TRAJ_MIN_FILLET 0.005f
+
+/* The fillet radius amr_traj_build gives the corner (vx, vy) entered on
+ * heading h_in and turning by dth (signed, nonzero): r0 (the largest the
+ * neighbouring segments allow) halved until the arc, and the chords of one
+ * period the robot drives along it at the arc's speed limit (lim's
+ * wheel_max, L, v_max, ts), are free at clearance c; 0 when no radius of
+ * at least AMR_TRAJ_MIN_FILLET is (a sharp corner). The planner's energy
+ * term (objective.c) asks the same question so that it sees the radius
+ * the trajectory will drive. */
+float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, float h_in,
+                             float dth, float r0, const amr_traj_limits_t *lim);
+
 typedef enum { AMR_PIECE_LINE = 0, AMR_PIECE_ARC = 1 } amr_piece_kind_t;
 
 typedef struct {
