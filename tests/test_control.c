@@ -127,6 +127,47 @@ START_TEST(fillet_shrinks_near_an_obstacle_or_turns_in_place)
 }
 END_TEST
 
+/* amr_traj_fillet_radius, the search the trajectory and the energy term
+ * share: r0 on a free map; near an obstacle r0 halved (r0 / 2^j) to a
+ * radius whose arc keeps the clearance by the brute-force reference
+ * (2,000 chords of the true arc), the one amr_traj_build drives; 0 when
+ * no radius down to AMR_TRAJ_MIN_FILLET fits. */
+START_TEST(fillet_radius_search)
+{
+    amr_map_t m;
+    empty_map(&m);
+    amr_traj_limits_t lim;
+    limits(&lim);
+    const float h = 0.0f, dth = (float)M_PI_2;
+    ck_assert_float_eq(amr_traj_fillet_radius(&m, 0.15f, 5.3f, 1.0f, h, dth, 0.6f, &lim), 0.6f);
+    ck_assert_float_eq(amr_traj_fillet_radius(&m, 0.15f, 5.3f, 1.0f, h, -dth, 0.45f, &lim), 0.45f);
+    for (int cy = 12; cy < 14; ++cy)
+        for (int cx = 49; cx < 51; ++cx) amr_map_set(&m, cx, cy, true);
+    float r = amr_traj_fillet_radius(&m, 0.15f, 5.3f, 1.0f, h, dth, 0.6f, &lim);
+    ck_assert_float_lt(r, 0.6f);
+    ck_assert_float_ge(r, AMR_TRAJ_MIN_FILLET);
+    float q = 0.6f;
+    while (q > r) q *= 0.5f;
+    ck_assert_float_eq(q, r); /* r0 halved */
+    /* the arc from the tangent point (5.3 - r, 1) around the centre
+     * (5.3 - r, 1 + r), by the reference */
+    double ox = 5.3 - r, oy = 1.0 + r, worst = 1e9;
+    for (int k = 0; k < 2000; ++k) {
+        double a0 = -M_PI_2 + M_PI_2 * k / 2000.0, a1 = -M_PI_2 + M_PI_2 * (k + 1) / 2000.0;
+        double d = ref_clearance(&m, ox + r * cos(a0), oy + r * sin(a0), ox + r * cos(a1), oy + r * sin(a1));
+        worst = d < worst ? d : worst;
+    }
+    ck_assert_msg(worst >= 0.15 - 1e-5, "arc of radius %g comes %g m from the obstacle", (double)r, worst);
+    float xy[] = {1.0f, 1.0f, 5.3f, 1.0f, 5.3f, 5.0f};
+    ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
+    ck_assert_float_eq_tol(1.0f / g_tr.piece[1].curvature, r, 1e-6f * r);
+    /* a clearance that no fillet of the corner keeps: a sharp corner */
+    for (int cy = 0; cy < 40; ++cy)
+        for (int cx = 54; cx < 56; ++cx) amr_map_set(&m, cx, cy, true);
+    ck_assert_float_eq(amr_traj_fillet_radius(&m, 0.15f, 5.3f, 1.0f, h, dth, 0.6f, &lim), 0.0f);
+}
+END_TEST
+
 START_TEST(bad_trajectory_inputs)
 {
     amr_map_t m;
@@ -508,6 +549,7 @@ static Suite *control_suite(void)
     tcase_add_test(t, straight_line_trapezoid);
     tcase_add_test(t, corner_fillet_respects_limits);
     tcase_add_test(t, fillet_shrinks_near_an_obstacle_or_turns_in_place);
+    tcase_add_test(t, fillet_radius_search);
     tcase_add_test(t, bad_trajectory_inputs);
     suite_add_tcase(s, t);
     TCase *u = tcase_create("tracking");
