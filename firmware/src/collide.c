@@ -356,8 +356,8 @@ typedef struct {
     float no2, yes2;         /* squared centre-distance thresholds (straddling squares) */
     float vmin, vmax, idv;   /* the segment's y range; 1 / dv (0 when dv = 0) */
     float rho, mu;           /* sure hits (word_hits): centre radius, x margin */
-    float wline, zm;         /* sure hits beside the line (sure_span, C) */
-    float spc;               /* |du| wline + hs + zm (sure_span, C) */
+    float wline, zm;         /* sure hits beside the line (middle_mask, C) */
+    float spc;               /* |du| wline + hs + zm (middle_mask, C) */
     bool sure;               /* rho is large enough for sure hits */
     bool c_ok;               /* C can apply: wline > 0 and dv != 0 */
 } seg_cells_t;
@@ -467,15 +467,6 @@ static bool sure_span(const seg_cells_t *g, int32_t iy, int32_t xmax, int32_t *i
         float xc = g->u0 + g->du * tc;
         lo = minf(lo, xc - (g->rho - g->mu));
         hi = maxf(hi, xc + (g->rho - g->mu));
-        /* C: when every square with |X - xc| <= wline projects inside
-         * the segment (dot = tc dd + (X - xc) du, +- hs, within [0, dd]
-         * less the margin zm), its distance to S is its distance to the
-         * line, below r - eps: |cross| < line_yes. NaN (tiny dv) fails. */
-        float dc = tc * g->dd;
-        if (g->wline > 0.0f && dc - g->spc > 0.0f && dc + g->spc < g->dd) {
-            lo = minf(lo, xc - g->wline);
-            hi = maxf(hi, xc + g->wline);
-        }
     }
     /* Cells cx with cx + 1/2 in [lo, hi], within 0 .. xmax. */
     float a = maxf(lo - 0.5f, 0.0f), b = minf(hi - 0.5f, (float)xmax);
@@ -540,10 +531,13 @@ static AMR_COLD uint32_t word_hits(const seg_cells_t *g, uint64_t word, int32_t 
     return n + cells_hits(g, word, cx0, iy, need - n);
 }
 
-/* Rows away from the segment's ends: part C of sure_span alone, when it
- * applies to row iy, as a mask of cells cx0 .. cx0 + 63 (the same floats
- * as sure_span, so a subset of its sure hits). False when C does not
- * apply. */
+/* Rows away from the segment's ends (C): when every square with
+ * |X - xc| <= wline projects inside the segment (dot = tc dd + (X - xc) du,
+ * +- hs, within [0, dd] less the margin zm), its distance to S is its
+ * distance to the line, below r - eps: |cross| < line_yes, so cell_hit
+ * says yes. The mask of those cells among cx0 .. cx0 + 63 for row iy;
+ * false when C does not apply (NaN from a tiny dv fails), and the row
+ * goes to word_hits (sure_span's parts A and B) instead. */
 static bool middle_mask(const seg_cells_t *g, int32_t iy, int32_t cx0, int32_t xmax,
                         uint64_t *mask)
 {
@@ -744,7 +738,7 @@ static uint32_t violations_clearance(const amr_map_t *map, float ax, float ay, f
     g.mu = 1e-3f + 1e-5f * mag;
     g.rho = r + 0.5f - eps - g.mu;
     g.sure = g.rho > 4.0f * g.mu;
-    /* C (sure_span): squares in the middle zone whose centre is within
+    /* C (middle_mask): squares in the middle zone whose centre is within
      * wline of the line along x: |cross| = |X - x*| |dv| stays below
      * line_yes with x* the exact x of the line at yc, |xc - x*| < mu.
      * The factor covers the rounding of the product, zm that of dot. */

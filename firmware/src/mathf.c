@@ -1,7 +1,7 @@
 #include "amr/mathf.h"
 
+#include <float.h>
 #include <math.h>
-
 #include <stdint.h>
 #include <string.h>
 
@@ -10,7 +10,7 @@ float amr_expf(float x)
     return amr_expf_inline(x);
 }
 
-#if defined(__GNUC__) && defined(__SSE2__)
+#if defined(__GNUC__) && defined(__SSE2__) && defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
 typedef float amr_v4f __attribute__((vector_size(16)));
 typedef int32_t amr_v4i __attribute__((vector_size(16)));
 
@@ -41,7 +41,7 @@ static amr_v4f expf_unit4(amr_v4f x)
 void amr_expf_batch(float *dst, const float *src, uint32_t n)
 {
     uint32_t i = 0;
-#if defined(__GNUC__) && defined(__SSE2__)
+#if defined(__GNUC__) && defined(__SSE2__) && defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
     for (; i + 4u <= n; i += 4u) {
         amr_v4f x;
         memcpy(&x, src + i, sizeof x);

@@ -20,7 +20,8 @@ static inline float amr_expf_inline(float x);
 /* dst[i] = amr_expf(src[i]) for i < n, bit for bit (dst may be src).
  * Inputs in [-2, 0] (where the scaling by 2^k is one exact product) take
  * the same operations four at a time when the compiler has SSE2 vectors
- * (lane-wise IEEE single precision, no contraction); every other input,
+ * (lane-wise IEEE single precision, no contraction; only where
+ * FLT_EVAL_METHOD is 0); every other input,
  * and every input elsewhere, takes amr_expf_inline. */
 void amr_expf_batch(float *dst, const float *src, uint32_t n);
 
