@@ -380,6 +380,71 @@ START_TEST(hybrid_single_step_by_hand)
 }
 END_TEST
 
+/* One step of PSO, CPSO, MCPSO and HFAMCPSO at K = 1 .. 11 (2 to 22
+ * coordinates: the host's four-lane loops and their scalar tails) against
+ * Eqs. 13/14 and 21 written out one coordinate at a time in float, with
+ * the same random numbers drawn in the same order: positions and
+ * velocities equal bit for bit, walls and velocity clamps included. */
+START_TEST(step_lanes_equal_the_scalar_equations)
+{
+    amr_map_t m;
+    wall_map(&m);
+    const amr_algo_t algos[] = {AMR_ALGO_PSO, AMR_ALGO_CPSO, AMR_ALGO_MCPSO, AMR_ALGO_HFAMCPSO};
+    static float x0[AMR_MAX_PARTICLES][AMR_MAX_DIM], v0[AMR_MAX_PARTICLES][AMR_MAX_DIM];
+    for (uint16_t k = 1; k <= 11; ++k) {
+        for (unsigned a = 0; a < 4; ++a) {
+            setup_problem(&m, k);
+            amr_swarm_params_t p;
+            amr_swarm_params_default(&p, algos[a]);
+            p.particles = 7;
+            p.iterations = 5;
+            p.vmax_frac = 0.05f; /* clamps bite */
+            ck_assert_int_eq(amr_swarm_init(&g_sw, &g_prob, &p, NULL, 0), AMR_OK);
+            for (int step = 0; step < 3; ++step) {
+                memcpy(x0, g_sw.x, sizeof x0);
+                memcpy(v0, g_sw.v, sizeof v0);
+                amr_rng_t rng = g_sw.rng;
+                const uint32_t it = g_sw.iter + 1;
+                const float z = amr_logistic_next(g_sw.z, p.mu), alpha = g_sw.alpha;
+                float w = amr_linear_decrease(p.w_max, p.w_min, p.iterations, it), c1 = p.c_const;
+                if (algos[a] != AMR_ALGO_PSO) w *= z;
+                if (algos[a] == AMR_ALGO_MCPSO || algos[a] == AMR_ALGO_HFAMCPSO)
+                    c1 = amr_linear_decrease(p.c_max, p.c_min, p.iterations, it) * z;
+                float gb[AMR_MAX_DIM];
+                memcpy(gb, g_sw.gbest, sizeof gb);
+                static float pb[AMR_MAX_PARTICLES][AMR_MAX_DIM];
+                memcpy(pb, g_sw.pbest, sizeof pb);
+                amr_swarm_step(&g_sw);
+                for (uint16_t q = 0; q < p.particles; ++q) {
+                    for (uint16_t d = 0; d < 2u * k; ++d) {
+                        float lo = g_sw.lo[d], hi = g_sw.hi[d], range = hi - lo, vmax = p.vmax_frac * range;
+                        float x = x0[q][d], v;
+                        if (algos[a] == AMR_ALGO_HFAMCPSO) {
+                            float dp = (pb[q][d] - x) * (1.0f / g_sw.scale), dg = (gb[d] - x) * (1.0f / g_sw.scale);
+                            float xi = amr_rng_uniform(&rng) - 0.5f;
+                            v = w * v0[q][d] + c1 * amr_expf(-dp * dp) * (pb[q][d] - x) +
+                                c1 * amr_expf(-dg * dg) * (gb[d] - x) + alpha * xi * range;
+                        } else {
+                            float r1 = amr_rng_uniform(&rng), r2 = amr_rng_uniform(&rng);
+                            v = w * v0[q][d] + c1 * r1 * (pb[q][d] - x) + c1 * r2 * (gb[d] - x);
+                        }
+                        v = v < -vmax ? -vmax : (v > vmax ? vmax : v);
+                        x = x + v;
+                        if (x < lo || x > hi) {
+                            x = x < lo ? lo : hi;
+                            v = 0.0f;
+                        }
+                        ck_assert_msg(bits_of(g_sw.x[q][d]) == bits_of(x) && bits_of(g_sw.v[q][d]) == bits_of(v),
+                                      "%s K %u step %d particle %u coordinate %u", amr_algo_name(algos[a]),
+                                      (unsigned)k, step, (unsigned)q, (unsigned)d);
+                    }
+                }
+            }
+        }
+    }
+}
+END_TEST
+
 START_TEST(mcpso_coefficients)
 {
     /* MCPSO at iteration 1 uses W = (0.7 - 0.003) * Z1 and C1 = C2 =
@@ -652,6 +717,7 @@ static Suite *optim_suite(void)
     tcase_add_test(ts, fa_single_step_by_hand);
     tcase_add_test(ts, hybrid_single_step_by_hand);
     tcase_add_test(ts, mcpso_coefficients);
+    tcase_add_test(ts, step_lanes_equal_the_scalar_equations);
     suite_add_tcase(s, ts);
     TCase *tr = tcase_create("runs");
     tcase_set_timeout(tr, 120);

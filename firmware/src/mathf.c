@@ -1,18 +1,17 @@
 #include "amr/mathf.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
+
+#include "simd.h"
 
 float amr_expf(float x)
 {
     return amr_expf_inline(x);
 }
 
-#if defined(__GNUC__) && defined(__SSE2__) && defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
-typedef float amr_v4f __attribute__((vector_size(16)));
-typedef int32_t amr_v4i __attribute__((vector_size(16)));
+#if AMR_SIMD4
 
 /* amr_expf_inline on four x in [-2, 0]: there kf = x log2(e) is in
  * [-2.9, 0], k in [-3, 0] and the scale 2^k normal, so the single-product
@@ -41,16 +40,14 @@ static amr_v4f expf_unit4(amr_v4f x)
 void amr_expf_batch(float *dst, const float *src, uint32_t n)
 {
     uint32_t i = 0;
-#if defined(__GNUC__) && defined(__SSE2__) && defined(FLT_EVAL_METHOD) && FLT_EVAL_METHOD == 0
+#if AMR_SIMD4
     for (; i + 4u <= n; i += 4u) {
-        amr_v4f x;
-        memcpy(&x, src + i, sizeof x);
+        amr_v4f x = amr_v4_load(src + i);
         amr_v4i in = (x >= -2.0f) & (x <= 0.0f); /* NaN: not in */
         uint64_t two[2];
         memcpy(two, &in, sizeof two);
         if ((two[0] & two[1]) == ~(uint64_t)0) {
-            amr_v4f y = expf_unit4(x);
-            memcpy(dst + i, &y, sizeof y);
+            amr_v4_store(dst + i, expf_unit4(x));
         } else {
             for (uint32_t j = 0; j < 4u; ++j) {
                 dst[i + j] = amr_expf_inline(x[j]);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "amr/mathf.h"
+#include "simd.h"
 
 static const char *const k_names[AMR_ALGO_COUNT] = {"pso", "cpso", "mcpso", "fa", "hfamcpso", "ga"};
 
@@ -217,17 +218,46 @@ static float r_coeff(amr_swarm_t *s)
 }
 
 /* PSO, CPSO, MCPSO: Eq. 13 with the algorithm's W, C1, C2. */
+#if AMR_SIMD4
+/* move() on coordinates d .. d + 3, with vv their new velocities. */
+static inline void move4(float *x, float *v, uint16_t d, amr_v4f vv, const step_consts_t *k,
+                         const amr_swarm_t *s)
+{
+    amr_v4f vmax = amr_v4_load(k->vmax + d);
+    amr_v4f lo = amr_v4_load(s->lo + d), hi = amr_v4_load(s->hi + d);
+    vv = amr_v4_clamp(vv, -vmax, vmax);
+    amr_v4f nx = amr_v4_load(x + d) + vv; /* Eq. 14 */
+    amr_v4_store(v + d, amr_v4_sel((nx < lo) | (nx > hi), amr_v4_splat(0.0f), vv));
+    amr_v4_store(x + d, amr_v4_clamp(nx, lo, hi));
+}
+#endif
+
 static void step_pso_family(amr_swarm_t *s, float w, float c1, float c2)
 {
     step_consts_t k;
     step_consts(s, &k);
     const uint16_t n = s->par.particles, dim = s->dim;
+    float r1[AMR_MAX_DIM], r2[AMR_MAX_DIM]; /* drawn r1, r2 per coordinate, in order */
     for (uint16_t p = 0; p < n; ++p) {
         float *x = s->x[p], *v = s->v[p];
         const float *pb = s->pbest[p];
         for (uint16_t d = 0; d < dim; ++d) {
-            float r1 = r_coeff(s), r2 = r_coeff(s);
-            v[d] = w * v[d] + c1 * r1 * (pb[d] - x[d]) + c2 * r2 * (s->gbest[d] - x[d]);
+            r1[d] = r_coeff(s);
+            r2[d] = r_coeff(s);
+        }
+        uint16_t d = 0;
+#if AMR_SIMD4
+        /* The same operations four coordinates at a time (simd.h). */
+        const amr_v4f vw = amr_v4_splat(w), vc1 = amr_v4_splat(c1), vc2 = amr_v4_splat(c2);
+        for (; d + 4u <= dim; d += 4u) {
+            amr_v4f vx = amr_v4_load(x + d);
+            amr_v4f vv = vw * amr_v4_load(v + d) + vc1 * amr_v4_load(r1 + d) * (amr_v4_load(pb + d) - vx) +
+                         vc2 * amr_v4_load(r2 + d) * (amr_v4_load(s->gbest + d) - vx); /* Eq. 13 */
+            move4(x, v, d, vv, &k, s);
+        }
+#endif
+        for (; d < dim; ++d) {
+            v[d] = w * v[d] + c1 * r1[d] * (pb[d] - x[d]) + c2 * r2[d] * (s->gbest[d] - x[d]);
             move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
     }
@@ -279,6 +309,7 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
     const float inv = 1.0f / s->scale, alpha = s->alpha;
     const uint16_t n = s->par.particles, dim = s->dim;
     float e[2 * AMR_MAX_DIM]; /* the damping factors of one particle */
+    float xi[AMR_MAX_DIM];    /* its random steps, drawn in coordinate order */
     for (uint16_t p = 0; p < n; ++p) {
         float *x = s->x[p], *v = s->v[p];
         const float *pb = s->pbest[p];
@@ -287,12 +318,26 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
             float dg = (s->gbest[d] - x[d]) * inv; /* Eq. 20 */
             e[d] = -dp * dp;
             e[dim + d] = -dg * dg;
+            xi[d] = amr_rng_uniform(&s->rng) - 0.5f;
         }
         amr_expf_batch(e, e, 2u * dim); /* each x[d] is read before it moves */
-        for (uint16_t d = 0; d < dim; ++d) {
-            float xi = amr_rng_uniform(&s->rng) - 0.5f;
+        uint16_t d = 0;
+#if AMR_SIMD4
+        /* The same operations four coordinates at a time (simd.h). */
+        const amr_v4f vw = amr_v4_splat(w), vc1 = amr_v4_splat(c1), vc2 = amr_v4_splat(c2);
+        const amr_v4f va = amr_v4_splat(alpha);
+        for (; d + 4u <= dim; d += 4u) {
+            amr_v4f vx = amr_v4_load(x + d), vp = amr_v4_load(pb + d);
+            amr_v4f vg = amr_v4_load(s->gbest + d);
+            amr_v4f vv = vw * amr_v4_load(v + d) + vc1 * amr_v4_load(e + d) * (vp - vx) +
+                         vc2 * amr_v4_load(e + dim + d) * (vg - vx) +
+                         va * amr_v4_load(xi + d) * amr_v4_load(k.range + d); /* Eq. 21 */
+            move4(x, v, d, vv, &k, s);
+        }
+#endif
+        for (; d < dim; ++d) {
             v[d] = w * v[d] + c1 * e[d] * (pb[d] - x[d]) + c2 * e[dim + d] * (s->gbest[d] - x[d]) +
-                   alpha * xi * k.range[d]; /* Eq. 21 */
+                   alpha * xi[d] * k.range[d]; /* Eq. 21 */
             move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
         }
     }
