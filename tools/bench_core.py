@@ -89,17 +89,27 @@ def run_plan(cmd: Sequence[str]) -> tuple[dict, float, int]:
 
 def timed(cmd: Sequence[str], runs: int) -> dict:
     """Median wall ms, median plan_ms and max RSS over runs; the first run's JSON."""
-    walls, plans, rss = [], [], 0
-    first: dict = {}
+    return timed_round_robin([cmd], runs)[0]
+
+
+def timed_round_robin(cmds: Sequence[Sequence[str]], runs: int) -> list[dict]:
+    """timed() for several commands, run in turn (one run of each, runs
+    times over), so that a slow spell of a shared machine falls on all of
+    them alike and their medians compare."""
+    walls: list[list[float]] = [[] for _ in cmds]
+    plans: list[list[float]] = [[] for _ in cmds]
+    rss = [0] * len(cmds)
+    first: list[dict] = [{} for _ in cmds]
     for i in range(runs):
-        js, wall, kib = run_plan(cmd)
-        if i == 0:
-            first = js
-        walls.append(wall * 1e3)
-        plans.append(float(js.get("plan_ms", math.nan)))
-        rss = max(rss, kib)
-    return {"wall_ms": statistics.median(walls), "plan_ms": statistics.median(plans),
-            "rss_kib": rss, "json": first}
+        for j, cmd in enumerate(cmds):
+            js, wall, kib = run_plan(cmd)
+            if i == 0:
+                first[j] = js
+            walls[j].append(wall * 1e3)
+            plans[j].append(float(js.get("plan_ms", math.nan)))
+            rss[j] = max(rss[j], kib)
+    return [{"wall_ms": statistics.median(walls[j]), "plan_ms": statistics.median(plans[j]),
+             "rss_kib": rss[j], "json": first[j]} for j in range(len(cmds))]
 
 
 def callgrind(cmd: Sequence[str], work: str, tag: str) -> dict | None:
@@ -242,7 +252,8 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
              "repeatable and are the numbers to compare between versions.", "",
              "## Case A, every algorithm", "",
              f"`amr_sim plan --map {args.case_a} --start {CASE_A_START} --goal {CASE_A_GOAL} "
-             f"--algo ALGO [--paper]`, clearance 0.15 m, seed 1, {args.runs} runs each. "
+             f"--algo ALGO [--paper]`, clearance 0.15 m, seed 1, {args.runs} runs each, "
+             "taken in turn (one run of every row, then the next round). "
              "*process* is the whole `amr_sim plan` process (start-up, map load, plan, JSON); "
              "*plan* is the in-process plan time it reports (plan_ms). Instructions: the "
              "whole process under callgrind; *cost* the swarm's cost evaluations "
@@ -441,16 +452,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"bench_core: {msg}", file=sys.stderr, flush=True)
 
     case_rows = []
-    for algo in algos:
-        for paper in (False, True):
-            if paper and algo in BASELINES_NO_PAPER:
-                continue
-            cmd = plan_cmd(sim, args.case_a, CASE_A_START, CASE_A_GOAL, algo, paper)
-            progress(f"Case A {algo} {'paper' if paper else 'default'}")
-            row = timed(cmd, args.runs)
-            row.update(algo=algo, paper=paper)
-            row["cg"] = callgrind(cmd, args.work, f"case_a.{algo}.{int(paper)}") if use_cg else None
-            case_rows.append(row)
+    jobs = [(algo, paper) for algo in algos for paper in (False, True)
+            if not (paper and algo in BASELINES_NO_PAPER)]
+    cmds = [plan_cmd(sim, args.case_a, CASE_A_START, CASE_A_GOAL, a, p) for a, p in jobs]
+    progress(f"Case A: {len(cmds)} algorithm/mode pairs, {args.runs} rounds")
+    for (algo, paper), cmd, row in zip(jobs, cmds, timed_round_robin(cmds, args.runs)):
+        progress(f"Case A {algo} {'paper' if paper else 'default'}: callgrind")
+        row.update(algo=algo, paper=paper)
+        row["cg"] = callgrind(cmd, args.work, f"case_a.{algo}.{int(paper)}") if use_cg else None
+        case_rows.append(row)
 
     growth: dict[str, list[dict]] = {"map": [], "particles": [], "waypoints": []}
     for n in args.map_sizes:

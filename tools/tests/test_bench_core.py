@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -44,6 +45,20 @@ Ir                    file:function
     cg["incl"]["amr_swarm_run"] = 125_045_045
     assert bench_core.split_instr(cg, 5000)[3] == "30,000,000"
     assert bench_core.split_instr(None, 5) == ("-",) * 7
+
+
+def test_round_robin_takes_the_commands_in_turn(tmp_path):
+    # each fake planner appends its name to a log and reports a plan_ms
+    log = tmp_path / "order.txt"
+    def cmd(name: str, ms: float) -> list[str]:
+        code = (f"import json; open({str(log)!r}, 'a').write({name!r}); "
+                f"print(json.dumps({{'plan_ms': {ms}}}))")
+        return [sys.executable, "-c", code]
+    rows = bench_core.timed_round_robin([cmd("a", 1.0), cmd("b", 2.5)], 3)
+    assert log.read_text() == "ababab"
+    assert [r["plan_ms"] for r in rows] == [1.0, 2.5]
+    assert all(r["json"]["plan_ms"] in (1.0, 2.5) and r["wall_ms"] > 0 for r in rows)
+    assert bench_core.timed(cmd("c", 4.0), 2)["plan_ms"] == 4.0
 
 
 def test_cost_counts_the_bounded_evaluations_too():
