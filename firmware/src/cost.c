@@ -92,10 +92,11 @@ static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
         uint32_t cap = AMR_VIOLATION_CAP;
         bool ends = bounded && base + penalty_of(map, bad + 1u, viol + cap) >= bound;
         if (ends) {
-            /* the fewest n with the bound reached, in lo .. cap */
-            uint32_t lo = 1u;
+            /* the fewest n with the bound reached: 1, the common case (one
+             * more bad segment is enough), else bisection in lo .. cap */
+            uint32_t lo = 2u;
             if (base + penalty_of(map, bad + 1u, viol + 1u) >= bound) {
-                cap = 1u; /* the common case: one more bad segment is enough */
+                cap = 1u;
             }
             while (lo < cap) {
                 uint32_t mid = lo + (cap - lo) / 2u;

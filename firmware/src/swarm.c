@@ -217,7 +217,6 @@ static float r_coeff(amr_swarm_t *s)
     return s->par.r_fixed < 0.0f ? amr_rng_uniform(&s->rng) : s->par.r_fixed;
 }
 
-/* PSO, CPSO, MCPSO: Eq. 13 with the algorithm's W, C1, C2. */
 #if AMR_SIMD4
 /* move() on coordinates d .. d + 3, with vv their new velocities. */
 static inline void move4(float *x, float *v, uint16_t d, amr_v4f vv, const step_consts_t *k,
@@ -232,6 +231,7 @@ static inline void move4(float *x, float *v, uint16_t d, amr_v4f vv, const step_
 }
 #endif
 
+/* PSO, CPSO, MCPSO: Eq. 13 with the algorithm's W, C1, C2. */
 static void step_pso_family(amr_swarm_t *s, float w, float c1, float c2)
 {
     step_consts_t k;
