@@ -66,20 +66,28 @@ static bool cell_bit(const amr_map_t *map, uint32_t cx, uint32_t cy)
     return (map->bits[i >> 3] >> (i & 7u)) & 1u;
 }
 
+/* Does row cy hold an occupied cell within block column bx? */
+static bool block_row_occupied(const amr_map_t *map, uint32_t bx, uint32_t cy)
+{
+    uint32_t x0 = bx << AMR_MAP_BLOCK_SHIFT, x1 = x0 + AMR_MAP_BLOCK;
+    x1 = x1 < map->width ? x1 : map->width;
+    for (uint32_t cx = x0; cx < x1; ++cx) {
+        if (cell_bit(map, cx, cy)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 /* The rows of block (bx, by) that hold an occupied cell (bit j: row j). */
 static uint8_t block_rows(const amr_map_t *map, uint32_t bx, uint32_t by)
 {
-    uint32_t x0 = bx << AMR_MAP_BLOCK_SHIFT, y0 = by << AMR_MAP_BLOCK_SHIFT;
-    uint32_t x1 = x0 + AMR_MAP_BLOCK, y1 = y0 + AMR_MAP_BLOCK;
-    x1 = x1 < map->width ? x1 : map->width;
+    uint32_t y0 = by << AMR_MAP_BLOCK_SHIFT, y1 = y0 + AMR_MAP_BLOCK;
     y1 = y1 < map->height ? y1 : map->height;
     uint8_t rows = 0;
     for (uint32_t cy = y0; cy < y1; ++cy) {
-        for (uint32_t cx = x0; cx < x1; ++cx) {
-            if (cell_bit(map, cx, cy)) {
-                rows |= (uint8_t)(1u << (cy - y0));
-                break;
-            }
+        if (block_row_occupied(map, bx, cy)) {
+            rows |= (uint8_t)(1u << (cy - y0));
         }
     }
     return rows;
@@ -250,12 +258,7 @@ void amr_map_set(amr_map_t *map, int32_t cx, int32_t cy, bool occupied)
         uint32_t bx = (uint32_t)cx >> AMR_MAP_BLOCK_SHIFT, by = (uint32_t)cy >> AMR_MAP_BLOCK_SHIFT;
         uint8_t *b = &map->blocks[by * (uint32_t)AMR_MAP_BLOCKS(map->width) + bx];
         uint8_t bit = (uint8_t)(1u << ((uint32_t)cy & (AMR_MAP_BLOCK - 1u)));
-        bool any = occupied;
-        uint32_t x1 = (bx << AMR_MAP_BLOCK_SHIFT) + AMR_MAP_BLOCK;
-        x1 = x1 < map->width ? x1 : map->width;
-        for (uint32_t x = bx << AMR_MAP_BLOCK_SHIFT; x < x1 && !any; ++x) {
-            any = cell_bit(map, x, (uint32_t)cy);
-        }
+        bool any = occupied || block_row_occupied(map, bx, (uint32_t)cy);
         *b = any ? (uint8_t)(*b | bit) : (uint8_t)(*b & (uint8_t)~bit);
     }
     if (map->field != NULL && was != occupied) {

@@ -25,9 +25,7 @@ static amr_v4f expf_unit4(amr_v4f x)
     const amr_v4f zero = {0.0f, 0.0f, 0.0f, 0.0f};
     amr_v4f kf = x * 1.44269504088896341f;
     amr_v4i neg = kf < zero;
-    amr_v4f up = kf + half, down = kf - half;
-    amr_v4i sel = ((amr_v4i)down & neg) | ((amr_v4i)up & ~neg);
-    amr_v4i k = __builtin_convertvector((amr_v4f)sel, amr_v4i);
+    amr_v4i k = __builtin_convertvector(amr_v4_sel(neg, kf - half, kf + half), amr_v4i);
     amr_v4f fk = __builtin_convertvector(k, amr_v4f);
     amr_v4f r = (x - fk * ln2_hi) - fk * ln2_lo;
     amr_v4f p = one + r * (one + r * (half + r * (1.0f / 6.0f + r * (1.0f / 24.0f +
