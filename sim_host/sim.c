@@ -80,7 +80,7 @@ static void mission_config(sim_world_t *w, sim_robot_t *r, const amr_plan_reques
         cfg->wheel_hw_max = sim_faults_motor_limit(f);
     }
     cfg->robot_id = r->id;
-    cfg->peer_separation = 2.0f * w->clearance;
+    cfg->peer_separation = amr_mission_peer_separation(w->clearance, &cfg->robot);
     snprintf(cfg->channel_prefix, sizeof cfg->channel_prefix, "AMR%d", (int)r->id);
 }
 
@@ -226,7 +226,12 @@ static void separation(sim_world_t *w)
             if (!(a->local || a->n_rx) || !(b->local || b->n_rx)) continue;
             float ax = a->local ? a->hal.pose.x : a->rx[0].x, ay = a->local ? a->hal.pose.y : a->rx[0].y;
             float bx = b->local ? b->hal.pose.x : b->rx[0].x, by = b->local ? b->hal.pose.y : b->rx[0].y;
-            w->min_sep = fminf(w->min_sep, amr_distf(ax, ay, bx, by));
+            float d = amr_distf(ax, ay, bx, by);
+            /* NaN-safe: a local robot's true pose that is not finite is a
+             * failure (0); a remote pose is a report, and one that is not
+             * finite says nothing (the peer guard rejects it) */
+            if (!(d == d)) d = a->local && b->local ? 0.0f : w->min_sep;
+            w->min_sep = d < w->min_sep ? d : w->min_sep;
         }
     }
 }

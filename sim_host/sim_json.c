@@ -90,7 +90,7 @@ void sim_telemetry_json(const sim_world_t *w, json_t *o)
 
 static bool apart(const sim_world_t *w)
 {
-    return !(w->min_sep < 2.0f * w->clearance); /* INFINITY for a robot alone */
+    return !(w->min_sep < w->separation); /* INFINITY for a robot alone */
 }
 
 bool sim_world_success(const sim_world_t *w)
@@ -118,7 +118,7 @@ json_t *sim_world_json(const sim_world_t *w, const amr_objective_t *cost)
     jset(o, "map", jstr(w->map_name));
     jset(o, "clearance", jreal((double)w->clearance));
     jset(o, "min_separation", jreal(isfinite(w->min_sep) ? (double)w->min_sep : -1.0));
-    jset(o, "required_separation", jreal((double)(2.0f * w->clearance)));
+    jset(o, "required_separation", jreal((double)w->separation));
     jset(o, "obstacle_collision_free", json_boolean(obstacle_free));
     jset(o, "events", json_integer(w->n_events));
     jset(o, "events_applied", json_integer(w->events_applied));

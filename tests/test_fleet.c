@@ -363,6 +363,26 @@ START_TEST(mission_stops_short_of_an_occupied_goal)
 }
 END_TEST
 
+/* Edge cases of the robots' separation: the body radius L / 2 is the floor
+ * (clearance 0, negative, NaN), the clearance above it. */
+START_TEST(peer_separation_never_below_the_body)
+{
+    amr_robot_params_t r;
+    amr_robot_params_paper(&r);
+    ck_assert_float_eq(amr_mission_peer_separation(0.0f, &r), r.L);
+    ck_assert_float_eq(amr_mission_peer_separation(-1.0f, &r), r.L);
+    ck_assert_float_eq(amr_mission_peer_separation(NAN, &r), r.L);
+    ck_assert_float_eq(amr_mission_peer_separation(0.1f, &r), r.L);
+    ck_assert_float_eq(amr_mission_peer_separation(0.15f, &r), 0.30f);
+    ck_assert_float_eq(amr_mission_peer_separation(INFINITY, &r), INFINITY);
+    amr_map_t m;
+    empty_map(&m);
+    amr_mission_config_t cfg;
+    amr_mission_config_default(&cfg, &m);
+    ck_assert_float_eq(cfg.peer_separation, amr_mission_peer_separation(cfg.plan.clearance, &cfg.robot));
+}
+END_TEST
+
 static Suite *fleet_suite(void)
 {
     Suite *s = suite_create("fleet");
@@ -376,6 +396,7 @@ static Suite *fleet_suite(void)
     tcase_add_test(tc, mission_replans_when_the_map_changes);
     tcase_add_test(tc, mission_gives_up_after_max_replans);
     tcase_add_test(tc, mission_stops_short_of_an_occupied_goal);
+    tcase_add_test(tc, peer_separation_never_below_the_body);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -175,6 +175,7 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
         mine = {r["id"] for r in s["robots"]}
         tracks.update({k: v for k, v in truth_tracks(log).items() if k in mine})
     clearance = summaries[0]["clearance"]
+    required = summaries[0]["required_separation"]  # 2 max(clearance, body radius)
     gmap = amrmap.load_map(os.path.join(SCN_DIR, scn["map"]))
     arrivals = [r["arrival_s"] for r in robots if r["state"] == "arrived"]
     mode = ("one process" if not processes else f"{len(ids)} processes") + \
@@ -186,9 +187,9 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
         short=sum(bool(r["arrived_short"] or r["arrived_aside"]) for r in robots),
         asides=sum(r["asides"] for r in robots),
         under_way=sum(r["state"] in ("plan", "track") for r in robots),
-        robot_collisions=collision_pairs(tracks, 2 * clearance),
+        robot_collisions=collision_pairs(tracks, required),
         map_collisions=map_collisions(tracks, gmap, clearance),
-        min_sep=min_separation(tracks), required_sep=2 * clearance,
+        min_sep=min_separation(tracks), required_sep=required,
         makespan=max(arrivals) if len(arrivals) == len(robots) else math.inf,
         sum_arrival=sum(arrivals) if len(arrivals) == len(robots) else math.inf,
         received=sum(s["peer_messages_received"] for s in summaries),

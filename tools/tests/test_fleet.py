@@ -52,6 +52,17 @@ def test_case_b_one_process(amr_sim: str, tmp_path) -> None:
     assert s["success"] is True
 
 
+@pytest.mark.parametrize("name", ["case_b", "fleet_corridor_swap"])
+def test_clearance_zero_keeps_the_bodies_apart(amr_sim: str, tmp_path, name: str) -> None:
+    """Issue 18: at clearance 0 the peer separation was 2 x 0 and two robots passed
+    0.044 m apart reporting success. The bodies (radius L/2 = 0.125 m) keep 0.25 m."""
+    s, log = run_scenario(amr_sim, name, tmp_path, ["--clearance", "0"])
+    assert s["required_separation"] == pytest.approx(0.25)
+    sep = min_separation(truth_tracks(log))
+    assert sep >= 0.25, sep
+    assert abs(sep - s["min_separation"]) < 1e-5
+
+
 def test_case_b_two_processes_over_lcm(amr_sim: str, tmp_path) -> None:
     url = f"udpm://239.255.76.67:{random.randint(7700, 7999)}?ttl=0"
     scn = os.path.join(SCN, "case_b.yaml")
