@@ -130,13 +130,39 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     r->n_rx = r->n_rx < 2 ? r->n_rx + 1 : 2;
 }
 
-/* AMR<id>/BYE: that robot's process has ended (no more STATEs to wait for). */
+/* A BYE's STATE is the robot's last: newer than any STATE heard from it,
+ * or that STATE itself. Not earlier than it (a robot that ran on alone
+ * after a peer it took for ended may end periods ahead). */
+static bool bye_is_last(const sim_robot_t *r, const hal_peer_t *p)
+{
+    if (r->n_rx == 0) return false;
+    const hal_peer_t *q = &r->rx[0];
+    if (p->utime != q->utime) return p->utime > q->utime;
+    return p->x == q->x && p->y == q->y && p->theta == q->theta && p->v == q->v &&
+           p->mission_state == q->mission_state;
+}
+
+/* AMR<id>/BYE: that robot's process has ended (no more STATEs to wait
+ * for). It carries the robot's last STATE: one that does not decode, or
+ * is not its last (bye_is_last), is not its own BYE (rejected and
+ * counted; issue 18: any bytes on the channel stopped the lock-step with
+ * that robot). A replay of its true last STATE cannot be told apart: LCM
+ * has no authentication (docs/security.md). */
 static void on_bye(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
-    (void)rbuf;
     sim_world_t *w = user;
-    sim_robot_t *r = robot_by_id(w, topic_channel_id(channel, "BYE"));
-    if (r != NULL && !r->local) r->ended = true;
+    int32_t id = topic_channel_id(channel, "BYE");
+    sim_robot_t *r = id >= 0 ? robot_by_id(w, id) : NULL;
+    hal_peer_t p;
+    if (r == NULL || r->local) {
+        if (id < 0) w->peer_messages_rejected++;
+        return;
+    }
+    if (!sim_state_decode(id, rbuf->data, rbuf->data_size, &p, NULL) || !bye_is_last(r, &p)) {
+        w->peer_messages_rejected++;
+        return;
+    }
+    r->ended = true;
 }
 
 void sim_remote_open(sim_world_t *w)
@@ -253,7 +279,7 @@ void sim_remote_finish(sim_world_t *w, const sim_robot_t *me)
     snprintf(bye, sizeof bye, "AMR%d/BYE", (int)me->id);
     for (int i = 0; i < 10; ++i) {
         lcm_publish(w->out.lcm, ch, w->last_state, (unsigned)w->last_len);
-        lcm_publish(w->out.lcm, bye, (const uint8_t *)"", 0);
+        lcm_publish(w->out.lcm, bye, w->last_state, (unsigned)w->last_len);
         struct timespec pause = {0, 20000000L};
         nanosleep(&pause, NULL);
     }

@@ -10,6 +10,7 @@ report. Dropped STATEs (--peer-drop), in one process and with ten robots as ten 
 from __future__ import annotations
 
 import json
+import math
 import os
 import random
 import subprocess
@@ -199,7 +200,8 @@ def test_ten_robots_as_ten_processes(amr_sim: str, tmp_path) -> None:
 
 
 def test_channel_names_are_exact(amr_sim: str, tmp_path) -> None:
-    """A STATE on AMR00/STATE or AMR+1/STATE is nobody's (issue 18: it was taken as robot 0's):
+    """A STATE on AMR00/STATE or AMR+1/STATE is nobody's (issue 18: it was taken as robot 0's),
+    and a BYE that is not the robot's last STATE is not its BYE (any bytes ended the lock-step):
     rejected and counted, and Case B as two processes drives bit for bit as in one process."""
     lcm, state_t = _lcm()
     url = f"udpm://239.255.76.67:{random.randint(8600, 8699)}?ttl=0"
@@ -210,10 +212,14 @@ def test_channel_names_are_exact(amr_sim: str, tmp_path) -> None:
         s = state_t()
         s.utime, s.x, s.y, s.mission_state = 0, 4.5, 6.5, 3  # parked on the shared goal
         while not stop.is_set():
-            for ch in ("AMR00/STATE", "AMR+1/STATE", "AMR01/TRAJ"):
-                lc.publish(ch, s.encode())
+            for ch in ("AMR00/STATE", "AMR+1/STATE", "AMR01/TRAJ", "AMR0/BYE", "AMR1/BYE"):
+                lc.publish(ch, s.encode())  # on BYE: a STATE older than any heard
+            for ch in ("AMR0/BYE", "AMR1/BYE"):
+                lc.publish(ch, b"")  # any bytes on BYE ended the lock-step
             going.set()
-            stop.wait(0.002)
+            # 1400 messages a second, not a flood: that would drop the robots' own last
+            # messages (test_injection_parked_fake_past_utimes_flood floods)
+            stop.wait(0.005)
 
     t = threading.Thread(target=alias, daemon=True)
     t.start()
@@ -229,3 +235,77 @@ def test_channel_names_are_exact(amr_sim: str, tmp_path) -> None:
     for rid, s in enumerate(many):
         assert s["peer_messages_rejected"] > 0, s
         assert s["robots"][0]["final_pose"] == one["robots"][rid]["final_pose"], rid
+
+
+def injector(url: str, stop: threading.Event, sent: list[int], ready: threading.Event) -> None:
+    """A third party on the bus: robot 1 parked on the shared goal of Case B (the same
+    times as robot 1's true STATEs, and a period ahead), robot 1's STATEs of 5 s ago
+    again (past utimes), and a flood of garbage on every robot channel."""
+    lcm, state_t = _lcm()
+    lc = lcm.LCM(url)
+    true1: list = []
+
+    def on_state(channel: str, data: bytes) -> None:
+        try:
+            s = state_t.decode(data)
+        except ValueError:
+            return
+        if not (abs(s.x - 4.5) < 1e-6 and abs(s.y - 6.5) < 1e-6):  # not one of ours
+            true1.append(s)
+
+    lc.subscribe("AMR1/STATE", on_state)
+    period_us = 200_000
+    while not stop.is_set():
+        lc.handle_timeout(2)
+        if true1:
+            last = true1[-1]
+            for dt in (0, period_us):
+                fake = state_t.decode(last.encode())
+                fake.utime, fake.x, fake.y, fake.v, fake.mission_state = last.utime + dt, 4.5, 6.5, 0.0, 3
+                lc.publish("AMR1/STATE", fake.encode())
+            old = [s for s in true1 if s.utime <= last.utime - 25 * period_us]
+            if old:
+                lc.publish("AMR1/STATE", old[-1].encode())
+            sent[0] += 3
+        for _ in range(20):  # the flood
+            for ch in ("AMR0/STATE", "AMR1/STATE", "AMR0/TRAJ", "AMR1/TRAJ", "AMR1/BYE"):
+                lc.publish(ch, b"\xde\xad" * 8)
+        sent[0] += 100
+        ready.set()
+
+
+def test_injection_parked_fake_past_utimes_flood(amr_sim: str, tmp_path) -> None:
+    """Issue 18: a fake robot 1 parked on the shared goal (as a second stream on robot 1's
+    id), replays of robot 1's old STATEs and a garbage flood (thousands of messages a
+    second). No crash, no hang, no collision by the TRUTH logs, and no false success:
+    a robot that reports success with arrived_short has the TRUE robot 1 parked at the
+    goal, and every other success is at the goal."""
+    _lcm()
+    url = f"udpm://239.255.76.67:{random.randint(8700, 8799)}?ttl=0"
+    scn = os.path.join(SCN, "case_b.yaml")
+    stop, ready, sent = threading.Event(), threading.Event(), [0]
+    t = threading.Thread(target=injector, args=(url, stop, sent, ready), daemon=True)
+    t.start()
+    assert ready.wait(30)
+    try:
+        many = run_processes(amr_sim, scn, tmp_path, 2, ["--max-time", "120"], url, ok=(0, 2))
+    finally:
+        stop.set()
+        t.join(timeout=10)
+    assert sent[0] > 1000
+    tracks: dict[int, list] = {}
+    for rid in (0, 1):
+        tracks.update({k: v for k, v in truth_tracks(str(tmp_path / f"p{rid}.lcm")).items() if k == rid})
+    assert min_separation(tracks) >= 0.30
+    goal = (4.5, 6.5)
+    end1 = tracks[1][-1]
+    for rid, s in enumerate(many):
+        r = s["robots"][0]
+        assert r["driven_collision_free"], r
+        assert s["peer_messages_rejected"] > 100, s  # the flood, counted
+        if not s["success"]:
+            continue
+        if r["arrived_short"]:
+            assert rid == 0 and math.dist(end1[1:], goal) <= 0.02, (r, end1)
+        elif not r["arrived_aside"]:
+            assert r["final_error"] <= 0.02, r
