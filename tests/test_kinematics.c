@@ -4,6 +4,8 @@
  * RoverDifferentialKinematics tests. */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "amr/kinematics.h"
 #include "amr/mathf.h"
@@ -238,6 +240,97 @@ START_TEST(trig_against_libm)
 }
 END_TEST
 
+/* The loop amr_wrap_pi always used, for |x| <= AMR_WRAP_PI_LOOP_MAX. */
+static float wrap_pi_steps(float x)
+{
+    const float two_pi = 6.28318530717959f, pi = 3.14159265358979f;
+    while (x > pi) x -= two_pi;
+    while (x <= -pi) x += two_pi;
+    return x;
+}
+
+/* x wrapped exactly modulo the float 2 pi (fmod is exact), then into
+ * (-pi, pi] by one step (exact too: Sterbenz). */
+static float wrap_pi_exact(float x)
+{
+    const float two_pi = 6.28318530717959f, pi = 3.14159265358979f;
+    double r = fmod((double)x, (double)two_pi);
+    if (r > (double)pi) r -= (double)two_pi;
+    if (r <= -(double)pi) r += (double)two_pi;
+    return (float)r;
+}
+
+static bool same_bits(float a, float b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* The old loop subtracted 2 pi until x <= pi: from 2^27 on a step no
+ * longer changes x and it never ended (run --heading 1.4e8). */
+START_TEST(wrap_pi_huge_ends_exact_2pow27_1e30_flt_max)
+{
+    const float xs[] = {134217728.0f, 1.4e8f, 16777216.0f, 33554432.0f, 1e30f, FLT_MAX,
+                        256.00003f, 257.0f, 1e5f, 3.0e9f};
+    loop_check_t lc = LOOP_CHECK_INIT;
+    for (unsigned i = 0; i < sizeof xs / sizeof xs[0]; ++i) {
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            float x = (float)sgn * xs[i], got = amr_wrap_pi(x), want = wrap_pi_exact(x);
+            LOOP_CHECK(&lc, same_bits(got, want), "wrap_pi(%a) = %a, want %a", (double)x, (double)got,
+                       (double)want);
+        }
+    }
+    /* a sweep over every binade up to FLT_MAX: always in (-pi, pi] and exact */
+    for (uint32_t b = 0x43800001u; b < 0x7f800000u; b += 65521u) {
+        float x;
+        memcpy(&x, &b, sizeof x);
+        float got = amr_wrap_pi(x);
+        LOOP_CHECK(&lc, same_bits(got, wrap_pi_exact(x)) && got > -AMR_PI_F && got <= AMR_PI_F,
+                   "wrap_pi(%a) = %a", (double)x, (double)got);
+    }
+    LOOP_ASSERT(&lc);
+}
+END_TEST
+
+START_TEST(wrap_pi_infinite_and_nan_give_nan)
+{
+    ck_assert(isnan(amr_wrap_pi(INFINITY)));
+    ck_assert(isnan(amr_wrap_pi(-INFINITY)));
+    ck_assert(isnan(amr_wrap_pi(NAN)));
+    ck_assert(isnan(amr_wrap_pi(-NAN)));
+}
+END_TEST
+
+START_TEST(wrap_pi_edges_pi_minus_pi_zero_loop_max)
+{
+    const float pi = 3.14159265358979f, two_pi = 6.28318530717959f;
+    ck_assert(same_bits(amr_wrap_pi(pi), pi));              /* pi is in (-pi, pi] */
+    ck_assert(same_bits(amr_wrap_pi(-pi), pi));             /* -pi is not */
+    ck_assert(same_bits(amr_wrap_pi(nextafterf(-pi, 0.0f)), nextafterf(-pi, 0.0f)));
+    ck_assert(same_bits(amr_wrap_pi(0.0f), 0.0f));
+    ck_assert(same_bits(amr_wrap_pi(-0.0f), -0.0f));
+    ck_assert(same_bits(amr_wrap_pi(two_pi), 0.0f));
+    ck_assert(same_bits(amr_wrap_pi(FLT_MIN), FLT_MIN));
+    ck_assert(same_bits(amr_wrap_pi(AMR_WRAP_PI_LOOP_MAX), wrap_pi_steps(AMR_WRAP_PI_LOOP_MAX)));
+    ck_assert(same_bits(amr_wrap_pi(-AMR_WRAP_PI_LOOP_MAX), wrap_pi_steps(-AMR_WRAP_PI_LOOP_MAX)));
+    float above = nextafterf(AMR_WRAP_PI_LOOP_MAX, INFINITY);
+    ck_assert(same_bits(amr_wrap_pi(above), wrap_pi_exact(above)));
+}
+END_TEST
+
+/* Below the bound the steps are those of before, bit for bit (the target
+ * tests compare host and QEMU runs, and old logs replay the same). */
+START_TEST(wrap_pi_small_keeps_old_bits)
+{
+    loop_check_t lc = LOOP_CHECK_INIT;
+    for (float x = -AMR_WRAP_PI_LOOP_MAX; x <= AMR_WRAP_PI_LOOP_MAX; x += 0.0371f) {
+        float got = amr_wrap_pi(x), want = wrap_pi_steps(x);
+        LOOP_CHECK(&lc, same_bits(got, want), "wrap_pi(%a) = %a, steps %a", (double)x, (double)got,
+                   (double)want);
+    }
+    LOOP_ASSERT(&lc);
+}
+END_TEST
+
 static Suite *kinematics_suite(void)
 {
     Suite *s = suite_create("kinematics");
@@ -256,6 +349,10 @@ static Suite *kinematics_suite(void)
     tcase_add_test(p, plant_straight_and_in_place);
     tcase_add_test(p, plant_against_analytic_arcs);
     tcase_add_test(p, trig_against_libm);
+    tcase_add_test(p, wrap_pi_huge_ends_exact_2pow27_1e30_flt_max);
+    tcase_add_test(p, wrap_pi_infinite_and_nan_give_nan);
+    tcase_add_test(p, wrap_pi_edges_pi_minus_pi_zero_loop_max);
+    tcase_add_test(p, wrap_pi_small_keeps_old_bits);
     suite_add_tcase(s, p);
     return s;
 }

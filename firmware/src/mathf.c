@@ -173,12 +173,35 @@ float amr_atan2f(float y, float x)
     return y < 0.0f ? -a : a;
 }
 
+/* |x| mod two_pi for finite x >= 0, exactly (what fmodf gives, without
+ * libm): d runs over two_pi 2^k from the largest <= x down to two_pi, and
+ * x - d for d <= x < 2d is exact (Sterbenz). At most 2 x 128 steps. */
+static float mod_two_pi(float x, float two_pi)
+{
+    float d = two_pi;
+    while (d <= x * 0.5f) {
+        d *= 2.0f;
+    }
+    while (d >= two_pi) {
+        if (x >= d) {
+            x -= d;
+        }
+        d *= 0.5f;
+    }
+    return x;
+}
+
 float amr_wrap_pi(float x)
 {
     const float two_pi = 6.28318530717959f, pi = 3.14159265358979f;
-    if (!(x == x)) {
-        return x;
+    if (!amr_isfinitef(x)) {
+        return x - x; /* NaN stays NaN, an infinity becomes NaN */
     }
+    if (fabsf(x) > AMR_WRAP_PI_LOOP_MAX) {
+        x = x < 0.0f ? -mod_two_pi(-x, two_pi) : mod_two_pi(x, two_pi);
+    }
+    /* |x| <= AMR_WRAP_PI_LOOP_MAX: at most 41 steps (the rounding of the
+     * steps as it always was, so that small angles keep their bits) */
     while (x > pi) {
         x -= two_pi;
     }

@@ -38,7 +38,13 @@ float amr_cosf(float x);
 /* atan2(y, x) in (-pi, pi]; absolute error below 3e-7; atan2(0, 0) = 0. */
 float amr_atan2f(float y, float x);
 
-/* x wrapped to (-pi, pi]. */
+/* x wrapped to (-pi, pi], in bounded time for every float. Up to
+ * |x| = AMR_WRAP_PI_LOOP_MAX by steps of 2 pi (the float 2 pi); beyond,
+ * first reduced exactly modulo the float 2 pi (fmodf's result, computed
+ * without libm, so host and target agree bit for bit). A NaN is returned
+ * as it is; an infinity has no angle and gives NaN (callers that must
+ * not see one check their input with amr_isfinitef). */
+#define AMR_WRAP_PI_LOOP_MAX 256.0f
 float amr_wrap_pi(float x);
 
 #define AMR_PI_F 3.14159265358979f
