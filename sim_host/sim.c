@@ -141,6 +141,26 @@ amr_err_t sim_add_robot(sim_world_t *w, const amr_scn_robot_t *sr, const amr_pla
     return AMR_OK;
 }
 
+/* The cells c[0]..c[2] along x and c[1]..c[3] along y whose squares
+ * overlap the interior of rectangle r (m) on map m. The rectangle is
+ * clipped to the map in cell units, in float, before any conversion to an
+ * index: a rectangle of 1e30 m converts no out-of-range float and walks no
+ * more cells than the map has. False when no cell of the map is in it. */
+static bool event_cells(const amr_map_t *m, const float r[4], int32_t c[4])
+{
+    const float res = m->resolution, w = (float)m->width, h = (float)m->height;
+    /* fmaxf/fminf: an overflow to +-inf clips like any far value */
+    float x0 = fminf(fmaxf((r[0] - m->origin_x) / res, 0.0f), w);
+    float x1 = fminf(fmaxf((r[2] - m->origin_x) / res, 0.0f), w);
+    float y0 = fminf(fmaxf((r[1] - m->origin_y) / res, 0.0f), h);
+    float y1 = fminf(fmaxf((r[3] - m->origin_y) / res, 0.0f), h);
+    c[0] = (int32_t)floorf(x0);
+    c[1] = (int32_t)floorf(y0);
+    c[2] = (int32_t)ceilf(x1) - 1;
+    c[3] = (int32_t)ceilf(y1) - 1;
+    return c[0] <= c[2] && c[1] <= c[3];
+}
+
 /* Events due at time t change the map: a rectangle's cells (those whose
  * square overlaps its interior) become occupied or free. */
 static uint32_t apply_events(sim_world_t *w, uint32_t next, float t)
@@ -148,13 +168,10 @@ static uint32_t apply_events(sim_world_t *w, uint32_t next, float t)
     amr_map_t *m = &w->hm.map;
     while (next < w->n_events && w->events[next].t <= t + 1e-4f) {
         const amr_scn_event_t *e = &w->events[next];
-        float res = m->resolution;
-        int32_t cx0 = (int32_t)floorf((e->rect[0] - m->origin_x) / res);
-        int32_t cx1 = (int32_t)ceilf((e->rect[2] - m->origin_x) / res) - 1;
-        int32_t cy0 = (int32_t)floorf((e->rect[1] - m->origin_y) / res);
-        int32_t cy1 = (int32_t)ceilf((e->rect[3] - m->origin_y) / res) - 1;
-        for (int32_t cy = cy0; cy <= cy1; ++cy) {
-            for (int32_t cx = cx0; cx <= cx1; ++cx) {
+        int32_t c[4];
+        bool any = event_cells(m, e->rect, c);
+        for (int32_t cy = c[1]; any && cy <= c[3]; ++cy) {
+            for (int32_t cx = c[0]; cx <= c[2]; ++cx) {
                 amr_map_set(m, cx, cy, e->appear);
             }
         }
