@@ -10,6 +10,7 @@
 #include "amr/baselines.h"
 #include "amr/collide.h"
 #include "errors.h"
+#include "file_open.h"
 #include "json_out.h"
 #include "movingai.h"
 #include "options.h"
@@ -252,13 +253,14 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
     }
     const char *lstar_algo = o->lstar != NULL ? o->lstar : "visgraph";
     FILE *csv = NULL, *md = stdout;
-    if (o->csv != NULL && (csv = fopen(o->csv, "w")) == NULL) {
-        snprintf(msg, sizeof msg, "--csv: cannot write '%s'", o->csv);
+    int open_err = 0;
+    if (o->csv != NULL && (csv = host_open_write(o->csv, &open_err)) == NULL) {
+        snprintf(msg, sizeof msg, "--csv: cannot write '%s': %s", o->csv, host_open_error(open_err));
         return usage_error(msg);
     }
-    if (o->md != NULL && (md = fopen(o->md, "w")) == NULL) {
+    if (o->md != NULL && (md = host_open_write(o->md, &open_err)) == NULL) {
         if (csv) fclose(csv);
-        snprintf(msg, sizeof msg, "--md: cannot write '%s'", o->md);
+        snprintf(msg, sizeof msg, "--md: cannot write '%s': %s", o->md, host_open_error(open_err));
         return usage_error(msg);
     }
     rc = EXIT_SUCCESS;

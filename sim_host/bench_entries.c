@@ -7,6 +7,7 @@
 
 #include "amr/collide.h"
 #include "errors.h"
+#include "file_open.h"
 #include "json_out.h"
 #include "movingai.h"
 #include "options.h"
@@ -178,12 +179,13 @@ static int entry_bench_open(entry_bench_t *b, size_t n, const char *csv_path,
             return usage_error("out of memory");
         }
     }
-    if (csv_path != NULL && (b->csv = fopen(csv_path, "w")) == NULL) {
-        snprintf(msg, sizeof msg, "--csv: cannot write '%s'", csv_path);
+    int e = 0;
+    if (csv_path != NULL && (b->csv = host_open_write(csv_path, &e)) == NULL) {
+        snprintf(msg, sizeof msg, "--csv: cannot write '%s': %s", csv_path, host_open_error(e));
         return usage_error(msg);
     }
-    if (paths_path != NULL && (b->paths = fopen(paths_path, "w")) == NULL) {
-        snprintf(msg, sizeof msg, "--paths: cannot write '%s'", paths_path);
+    if (paths_path != NULL && (b->paths = host_open_write(paths_path, &e)) == NULL) {
+        snprintf(msg, sizeof msg, "--paths: cannot write '%s': %s", paths_path, host_open_error(e));
         return usage_error(msg);
     }
     if (b->csv) {
@@ -304,9 +306,10 @@ int bench_queries(const char *map_path, const char *q_path, uint32_t limit,
                          const char *csv_path, const char *paths_path, entry_bench_t *b)
 {
     char msg[MSG_LEN];
-    FILE *qf = fopen(q_path, "r");
+    int e = 0;
+    FILE *qf = host_open_read(q_path, &e);
     if (qf == NULL) {
-        snprintf(msg, sizeof msg, "--queries: cannot open '%s'", q_path);
+        snprintf(msg, sizeof msg, "--queries: cannot open '%s': %s", q_path, host_open_error(e));
         return usage_error(msg);
     }
     size_t n = 0;

@@ -8,6 +8,8 @@
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 
+#include "file_open.h"
+
 bool lcm_out_open(lcm_out_t *out, hal_ctx_t *hal, const char *url, const char *log_path,
                   char *msg, size_t msg_len)
 {
@@ -33,11 +35,17 @@ bool lcm_out_open(lcm_out_t *out, hal_ctx_t *hal, const char *url, const char *l
         }
     }
     if (log_path != NULL) {
+        /* liblcm opens the log itself (fopen, which blocks on a FIFO):
+         * check the path first */
+        int e = 0;
+        bool writable = host_check_write(log_path, &e);
         errno = 0;
-        out->log = lcm_eventlog_create(log_path, "w");
+        out->log = writable ? lcm_eventlog_create(log_path, "w") : NULL;
         if (out->log == NULL) {
-            snprintf(msg, msg_len, "--log: cannot write '%s': %s", log_path,
-                     errno ? strerror(errno) : "lcm_eventlog_create failed");
+            const char *why = !writable ? host_open_error(e)
+                              : errno   ? strerror(errno)
+                                        : "lcm_eventlog_create failed";
+            snprintf(msg, msg_len, "--log: cannot write '%s': %s", log_path, why);
             if (out->lcm != NULL) {
                 lcm_destroy(out->lcm);
                 out->lcm = NULL;

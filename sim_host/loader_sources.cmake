@@ -10,4 +10,5 @@ set(AMR_LOADER_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/map_any.c
   ${CMAKE_CURRENT_LIST_DIR}/movingai.c
   ${CMAKE_CURRENT_LIST_DIR}/yaml_ev.c
-  ${CMAKE_CURRENT_LIST_DIR}/host_text.c)
+  ${CMAKE_CURRENT_LIST_DIR}/host_text.c
+  ${CMAKE_CURRENT_LIST_DIR}/file_open.c)

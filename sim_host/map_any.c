@@ -4,8 +4,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
+#include "file_open.h"
 #include "map_load.h"
 #include "movingai.h"
 
@@ -21,11 +21,8 @@ static bool first_line_is_octile(const char *path)
 {
     char line[64];
     size_t n = 0;
-    struct stat st;
-    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode)) {
-        return false;
-    }
-    FILE *fp = fopen(path, "rb");
+    int e = 0;
+    FILE *fp = host_open_read(path, &e);
     if (fp == NULL) {
         return false;
     }

@@ -44,6 +44,7 @@
 #include <string.h>
 
 #include "amr/config.h"
+#include "file_open.h"
 #include "host_text.h"
 #include "map_image.h"
 #include "yaml_ev.h"
@@ -316,12 +317,11 @@ static amr_err_t load_image(amr_host_map_t *out, const char *yaml_path, const ho
 
     FILE *fp;
     const char *path = out->image_path;
-    errno = 0;
-    fp = fopen(path, "rb");
+    int e = 0;
+    fp = host_open_read(path, &e);
     if (fp == NULL) {
-        int e = errno != 0 ? errno : EIO;
         return host_fail(msg, AMR_ERR_IO, "%s: cannot open image (field 'image' of %s): %s",
-                         out->image_path, yaml_path, strerror(e));
+                         out->image_path, yaml_path, host_open_error(e));
     }
     amr_err_t rc;
     errno = 0;

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "amr/config.h"
+#include "file_open.h"
 #include "host_text.h"
 
 #define HEADER_LINE_MAX 128 /* a header line is "height 512": far shorter */
@@ -41,11 +42,10 @@ static amr_err_t open_file(mai_t *r, const char *path)
 {
     r->path = path;
     r->line = 0;
-    errno = 0;
-    r->fp = fopen(path, "rb");
+    int e = 0;
+    r->fp = host_open_read(path, &e);
     if (r->fp == NULL) {
-        int e = errno != 0 ? errno : EIO;
-        return host_fail(&r->msg, AMR_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+        return host_fail(&r->msg, AMR_ERR_IO, "%s: cannot open: %s", path, host_open_error(e));
     }
     return AMR_OK;
 }

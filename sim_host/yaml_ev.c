@@ -4,6 +4,8 @@
 #include <errno.h>
 #include <string.h>
 
+#include "file_open.h"
+
 /* libyaml read handler over a FILE that remembers why it stopped: a read
  * error or the size limit, so that yaml_ev_next can say which. The limit
  * keeps libyaml's buffers small whatever the file holds. */
@@ -33,11 +35,10 @@ amr_err_t yaml_ev_open(yaml_ev_t *y, const char *path, size_t max_bytes, const c
     y->file_kind = file_kind;
     y->msg = *msg;
     y->src.max_bytes = max_bytes;
-    errno = 0;
-    y->src.fp = fopen(path, "rb");
+    int e = 0;
+    y->src.fp = host_open_read(path, &e);
     if (y->src.fp == NULL) {
-        int e = errno != 0 ? errno : EIO;
-        return host_fail(msg, AMR_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+        return host_fail(msg, AMR_ERR_IO, "%s: cannot open: %s", path, host_open_error(e));
     }
     if (!yaml_parser_initialize(&y->parser)) {
         fclose(y->src.fp);

@@ -696,9 +696,9 @@ START_TEST(test_yaml_io_and_size)
 {
     /* missing file */
     load_fail("no_such_file.yaml", AMR_ERR_IO, "no_such_file.yaml", strerror(ENOENT));
-    /* a directory opens but cannot be read */
+    /* a directory is not a regular file (refused before any read) */
     ensure_dir(AMR_TEST_TMP "/a_dir.yaml");
-    load_fail("a_dir.yaml", AMR_ERR_IO, "a_dir.yaml", "read error");
+    load_fail("a_dir.yaml", AMR_ERR_IO, "a_dir.yaml", "not a regular file");
     /* an oversized file is refused without parsing it all */
     size_t n = 200u * 1024u;
     char *big = malloc(n + 1);
@@ -808,7 +808,7 @@ START_TEST(test_pgm_io)
     /* the image is a directory */
     ensure_dir(AMR_TEST_TMP "/a_dir.pgm");
     write_yaml("p_dir.yaml", "a_dir.pgm", "negate: 0\n");
-    load_fail("p_dir.yaml", AMR_ERR_IO, "a_dir.pgm", "read error");
+    load_fail("p_dir.yaml", AMR_ERR_IO, "a_dir.pgm", "not a regular file");
 }
 END_TEST
 

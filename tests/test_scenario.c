@@ -767,7 +767,7 @@ START_TEST(test_scn_io_and_size)
 {
     scn_fail("no_such_scenario.yaml", AMR_ERR_IO, "no_such_scenario.yaml", strerror(ENOENT));
     ensure_dir(AMR_TEST_TMP "/a_dir.yaml");
-    scn_fail("a_dir.yaml", AMR_ERR_IO, "a_dir.yaml", "read error");
+    scn_fail("a_dir.yaml", AMR_ERR_IO, "a_dir.yaml", "not a regular file");
     /* a huge file is refused without parsing it all: a valid scenario
      * followed by a large paper */
     size_t n = 600u * 1024u;
@@ -1064,7 +1064,7 @@ START_TEST(test_mai_map_args_and_io)
     amr_host_map_free(&m);
     mai_fail("no_such.map", AMR_ERR_IO, strerror(ENOENT));
     ensure_dir(AMR_TEST_TMP "/a_dir.map");
-    mai_fail("a_dir.map", AMR_ERR_IO, "read error");
+    mai_fail("a_dir.map", AMR_ERR_IO, "not a regular file");
 }
 END_TEST
 
@@ -1187,7 +1187,7 @@ START_TEST(test_scen_capacity_and_args)
     ck_assert_uint_eq(n, 3);
     scen_fail("no_such.scen", 4, AMR_ERR_IO, strerror(ENOENT));
     ensure_dir(AMR_TEST_TMP "/a_dir.scen");
-    scen_fail("a_dir.scen", 4, AMR_ERR_IO, "read error");
+    scen_fail("a_dir.scen", 4, AMR_ERR_IO, "not a regular file");
 }
 END_TEST
 

@@ -85,3 +85,115 @@ def test_event_rect_outside_the_map_changes_nothing(amr_sim, tmp_path, rect):
     p = run(amr_sim, "run", "--scenario", event_scenario(tmp_path, rect), timeout=20.0)
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["events_applied"] == 1
+
+
+# -- FIFOs: open(2) of a FIFO waits for a writer (a reader) forever --------
+
+SCN_A = os.path.join(ROOT, "maps", "scenarios", "case_a.yaml")
+BENCH = ["bench", "--algos", "astar", "--seeds", "1", "--lstar", "none"]
+GOOD_YAML = "resolution: 0.1\norigin: [0.0, 0.0, 0.0]\noccupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: 0\n"
+
+
+def fifo(d, name: str) -> str:
+    path = os.path.join(str(d), name)
+    os.mkfifo(path)
+    return path
+
+
+def write(d, name: str, text: str) -> str:
+    path = os.path.join(str(d), name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def assert_not_regular(p: sim.Result, path: str) -> None:
+    assert p.returncode == 1, (p.returncode, p.stderr)
+    assert p.stdout == ""
+    lines = p.stderr.splitlines()
+    assert len(lines) == 1, p.stderr
+    assert "not a regular file" in lines[0] and os.path.basename(path) in lines[0], lines[0]
+
+
+def movingai_scen(d, map_name: str) -> str:
+    return write(d, "m.scen", f"version 1\n0\t{map_name}\t4\t4\t0\t0\t3\t3\t4.24264069\n")
+
+
+def input_case(d, case: str) -> tuple[list[str], str]:
+    """(arguments, the FIFO they lead to) of an input case."""
+    if case == "map_yaml":
+        f = fifo(d, "fifo.yaml")
+        return ["plan", "--map", f, "--start", "0.5,0.5", "--goal", "1.5,0.5"], f
+    if case in ("pgm_image", "png_image"):
+        f = fifo(d, "fifo." + case[:3])
+        y = write(d, "m.yaml", f"image: {os.path.basename(f)}\n" + GOOD_YAML)
+        return ["plan", "--map", y, "--start", "0.5,0.5", "--goal", "1.5,0.5"], f
+    if case == "movingai_map":
+        f = fifo(d, "fifo.map")
+        return ["plan", "--map", f, "--start", "0.5,0.5", "--goal", "1.5,0.5"], f
+    if case == "scenario":
+        f = fifo(d, "fifo_scenario.yaml")
+        return ["run", "--scenario", f], f
+    if case == "scenario_map":
+        f = fifo(d, "fifo_map.yaml")
+        s = write(d, "s.yaml", f"name: s\nmap: {f}\nrobots:\n  - id: 0\n    start: [0.5, 0.5]\n"
+                               "    goal: [1.5, 0.5]\n")
+        return ["run", "--scenario", s], f
+    if case == "movingai_scen":
+        f = fifo(d, "fifo.scen")
+        return ["bench", "--movingai", f], f
+    if case == "movingai_scen_map":
+        f = fifo(d, "fifo_entry.map")
+        return ["bench", "--movingai", movingai_scen(d, "fifo_entry.map")], f
+    assert case == "queries"
+    f = fifo(d, "fifo_queries.csv")
+    return ["bench", "--map", CASE_A, "--queries", f, "--algos", "astar"], f
+
+
+@pytest.mark.parametrize("case", ["map_yaml", "pgm_image", "png_image", "movingai_map", "scenario",
+                                  "scenario_map", "movingai_scen", "movingai_scen_map", "queries"])
+def test_fifo_input_is_refused_not_waited_on(amr_sim, tmp_path, case):
+    args, f = input_case(tmp_path, case)
+    assert_not_regular(run(amr_sim, *args, timeout=10.0), f)
+
+
+def output_case(d, case: str, f: str) -> list[str]:
+    if case == "log":
+        return ["run", *PLAN, "--lcm-url", "memq://", "--log", f]
+    if case in ("csv", "md"):
+        return [*BENCH, "--scenario", SCN_A, f"--{case}", f]
+    q = write(d, "q.csv", "0.75,7.5,4.7,3.0\n")
+    return ["bench", "--map", CASE_A, "--queries", q, "--algos", "astar",
+            "--csv" if case == "queries_csv" else "--paths", f]
+
+
+OUTPUTS = ["log", "csv", "md", "queries_csv", "paths"]
+
+
+@pytest.mark.parametrize("case", OUTPUTS)
+def test_fifo_output_without_reader_is_refused(amr_sim, tmp_path, case):
+    """open(O_WRONLY) of a FIFO nobody reads blocks; non-blocking it is
+    ENXIO, reported as not a regular file."""
+    f = fifo(tmp_path, f"fifo_{case}")
+    assert_not_regular(run(amr_sim, *output_case(tmp_path, case, f), timeout=10.0), f)
+
+
+@pytest.mark.parametrize("case", OUTPUTS)
+def test_fifo_output_with_reader_is_refused_too(amr_sim, tmp_path, case):
+    f = fifo(tmp_path, f"fifo_{case}")
+    reader = os.open(f, os.O_RDONLY | os.O_NONBLOCK)
+    try:
+        assert_not_regular(run(amr_sim, *output_case(tmp_path, case, f), timeout=10.0), f)
+    finally:
+        os.close(reader)
+
+
+@pytest.mark.parametrize("case", ["log", "csv", "paths"])
+def test_dev_null_output_character_device_is_fine(amr_sim, tmp_path, case):
+    p = run(amr_sim, *output_case(tmp_path, case, os.devnull), timeout=60.0)
+    assert p.returncode == 0, p.stderr
+
+
+def test_directory_output_is_refused(amr_sim, tmp_path):
+    p = run(amr_sim, *output_case(tmp_path, "csv", str(tmp_path)), timeout=10.0)
+    assert_not_regular(p, str(tmp_path))
