@@ -63,6 +63,7 @@ typedef struct {
     uint32_t n_rx_traj;
     bool finished;           /* a remote robot's last STATE: idle, arrived or faulted */
     bool ended;              /* its process said BYE: not waited for any more */
+    bool absent;             /* missed a --peer-timeout: not waited for until back in step */
 } sim_robot_t;
 
 typedef struct {

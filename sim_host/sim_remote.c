@@ -128,6 +128,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     r->rx[0] = p;
     r->rx_seq[0] = seq;
     r->n_rx = r->n_rx < 2 ? r->n_rx + 1 : 2;
+    r->absent = false; /* a new STATE: it is back, waited for again */
 }
 
 /* AMR<id>/BYE: that robot's process has ended (no more STATEs to wait for). */
@@ -158,7 +159,67 @@ static void state_channel(const sim_robot_t *me, char *ch, size_t len)
     snprintf(ch, len, "AMR%d/STATE", (int)me->id);
 }
 
-void sim_remote_sync(sim_world_t *w, sim_robot_t *me, uint64_t t_us)
+/* Remote robot r has sent its STATE of time >= t_us, and the TRAJ that
+ * STATE says it sent (sent again with each heartbeat: UDP may lose it). */
+static bool peer_in_step(const sim_robot_t *r, uint64_t t_us)
+{
+    if (r->n_rx == 0 || r->rx[0].utime < t_us) return false;
+    int32_t need = r->rx[0].utime <= t_us || r->n_rx < 2 ? r->rx_seq[0] : r->rx_seq[1];
+    return need <= 0 || (r->n_rx_traj > 0 && r->rx_traj[0].seq >= need);
+}
+
+/* True when no remote robot holds up tick t_us: each is in step, has
+ * ended, or is absent (a new STATE of an absent robot, on_state, or its
+ * being in step makes it waited for again). */
+static bool peers_ready(sim_world_t *w, uint64_t t_us)
+{
+    bool ready = true;
+    for (uint32_t i = 0; i < w->n; ++i) {
+        sim_robot_t *r = &w->robot[i];
+        /* a parked robot too: it may still move aside (every process
+         * runs until no robot is under way, so none ends early) */
+        if (r->local || r->ended) continue;
+        if (peer_in_step(r, t_us)) {
+            r->absent = false;
+        } else if (!r->absent) {
+            ready = false;
+        }
+    }
+    return ready;
+}
+
+/* The wait ran out: every remote robot not in step is absent from now
+ * on, so that later ticks do not wait for it (the bound is per run, not
+ * per tick: a peer that never sends costs one timeout, not one a tick). */
+static void mark_absent(sim_world_t *w, uint64_t t_us)
+{
+    w->peer_timeouts++;
+    for (uint32_t i = 0; i < w->n; ++i) {
+        sim_robot_t *r = &w->robot[i];
+        if (!r->local && !r->ended && !peer_in_step(r, t_us)) r->absent = true;
+    }
+}
+
+/* Our last STATEs and TRAJ again, for a peer that joined late or lost
+ * them (UDP); the TRAJ is sent once per plan otherwise. */
+static void heartbeat(sim_world_t *w, const sim_robot_t *me, const char *ch)
+{
+    lcm_t *lcm = w->out.lcm;
+    if (w->prev_len > 0) {
+        lcm_publish(lcm, ch, w->prev_state, (unsigned)w->prev_len);
+    }
+    if (w->last_len > 0) {
+        if (me->traj_len > 0) {
+            char tch[32];
+            snprintf(tch, sizeof tch, "AMR%d/TRAJ", (int)me->id);
+            lcm_publish(lcm, tch, me->traj_msg, (unsigned)me->traj_len);
+        }
+        lcm_publish(lcm, ch, w->last_state, (unsigned)w->last_len);
+    }
+}
+
+/* Waits for the peers of tick t_us (w->peer_timeout_s at most). */
+static void wait_peers(sim_world_t *w, const sim_robot_t *me, uint64_t t_us)
 {
     lcm_t *lcm = w->out.lcm;
     char ch[32];
@@ -168,41 +229,22 @@ void sim_remote_sync(sim_world_t *w, sim_robot_t *me, uint64_t t_us)
     for (;;) {
         while (lcm_handle_timeout(lcm, 0) > 0) {
         }
-        bool ready = true;
-        for (uint32_t i = 0; i < w->n; ++i) {
-            const sim_robot_t *r = &w->robot[i];
-            if (r->local || r->ended) continue;
-            /* a parked robot too: it may still move aside (every process
-             * runs until no robot is under way, so none ends early) */
-            if (r->n_rx == 0 || r->rx[0].utime < t_us) {
-                ready = false;
-                continue;
-            }
-            /* and the TRAJ that STATE says it sent (sent again with each
-             * heartbeat: UDP may lose it) */
-            int32_t need = r->rx[0].utime <= t_us || r->n_rx < 2 ? r->rx_seq[0] : r->rx_seq[1];
-            if (need > 0 && (r->n_rx_traj == 0 || r->rx_traj[0].seq < need)) ready = false;
-        }
-        if (ready) break;
+        if (peers_ready(w, t_us)) break;
         if (wall_s() > t_end) {
-            w->peer_timeouts++;
+            mark_absent(w, t_us);
             break;
         }
-        if (wall_s() > t_beat && w->prev_len > 0) {
-            lcm_publish(lcm, ch, w->prev_state, (unsigned)w->prev_len);
-        }
         if (wall_s() > t_beat && w->last_len > 0) {
-            /* the last TRAJ too: UDP may lose it, and it is sent once per plan */
-            if (me->traj_len > 0) {
-                char tch[32];
-                snprintf(tch, sizeof tch, "AMR%d/TRAJ", (int)me->id);
-                lcm_publish(lcm, tch, me->traj_msg, (unsigned)me->traj_len);
-            }
-            lcm_publish(lcm, ch, w->last_state, (unsigned)w->last_len);
+            heartbeat(w, me, ch);
             t_beat = wall_s() + 0.05;
         }
         lcm_handle_timeout(lcm, 5);
     }
+}
+
+void sim_remote_sync(sim_world_t *w, sim_robot_t *me, uint64_t t_us)
+{
+    wait_peers(w, me, t_us);
     for (uint32_t i = 0; i < w->n; ++i) {
         sim_robot_t *r = &w->robot[i];
         if (r->local || r->n_rx == 0) continue;

@@ -27,7 +27,11 @@ void sim_remote_open(sim_world_t *w);
  * time >= t_us (republishing our own last STATE meanwhile, for a process
  * that joined late; w->peer_timeout_s at most, counted in
  * w->peer_timeouts), then hands the newest STATE of time <= t_us of each
- * to me's HAL. */
+ * to me's HAL. A robot that made the wait run out is absent: later ticks
+ * only poll for it (the firmware's peer guard takes its last STATE as a
+ * stale obstacle, grown by v_max times its age) until a new STATE of it
+ * arrives, when it is waited for again. So a peer that never sends costs
+ * one timeout per run, not one per tick. */
 void sim_remote_sync(sim_world_t *w, sim_robot_t *me, uint64_t t_us);
 
 /* Keeps me's newest STATE for republishing. */

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
+import random
 
 import pytest
 
@@ -197,3 +197,21 @@ def test_dev_null_output_character_device_is_fine(amr_sim, tmp_path, case):
 def test_directory_output_is_refused(amr_sim, tmp_path):
     p = run(amr_sim, *output_case(tmp_path, "csv", str(tmp_path)), timeout=10.0)
     assert_not_regular(p, str(tmp_path))
+
+
+# -- peers: the wait for a silent peer was per tick (hours), now per run ---
+
+def test_silent_peer_costs_one_timeout_per_run_not_per_tick(amr_sim):
+    """Robot 0 of Case B over LCM, robot 1 never started, --peer-timeout 1:
+    3000 ticks (600 s simulated) waited 1 s each before (50 min); now the
+    first wait runs out, robot 1 is absent, and the run ends in seconds."""
+    url = f"udpm://239.255.76.67:{random.randint(9100, 9399)}?ttl=0"
+    scn = os.path.join(ROOT, "maps", "scenarios", "case_b.yaml")
+    p = run(amr_sim, "run", "--scenario", scn, "--robot", "0", "--lcm-url", url,
+            "--peer-timeout", "1", timeout=60.0)
+    assert p.returncode == 0, (p.returncode, p.stderr)
+    d = json.loads(p.stdout)
+    assert d["process_robot"] == 0 and d["robots"][0]["state"] == "arrived"
+    assert d["ticks"] >= 300  # enough ticks that one timeout each would not fit in 60 s
+    assert d["peer_timeouts"] == 1, d["peer_timeouts"]
+    assert d["peer_messages_received"] == 0
