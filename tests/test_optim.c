@@ -796,6 +796,35 @@ START_TEST(map_init_errors)
 }
 END_TEST
 
+/* The ranges of map.h: 1e-40 (a subnormal float: 1 / res was inf and a
+ * cell index overflowed an int32), 1e-30 (distinct points at length 0) and
+ * 1e28 (an infinite length) used to pass; so did an origin 1e30 m away.
+ * The bounds themselves pass, the next float beyond each does not, for
+ * amr_map_init and amr_map_init_rom alike. */
+START_TEST(map_init_rejects_resolution_and_origin_out_of_range_edges)
+{
+    amr_map_t m;
+    const float res_bad[] = {1e-40f, 1e-30f, nextafterf(AMR_MAP_MIN_RESOLUTION, 0.0f),
+                             nextafterf(AMR_MAP_MAX_RESOLUTION, INFINITY), 1e28f, INFINITY};
+    for (size_t i = 0; i < sizeof res_bad / sizeof res_bad[0]; ++i) {
+        ck_assert_int_eq(amr_map_init(&m, 5, 5, res_bad[i], 0, 0, g_buf, sizeof g_buf), AMR_ERR_ARG);
+        ck_assert_int_eq(amr_map_init_rom(&m, 5, 5, res_bad[i], 0, 0, g_buf, sizeof g_buf), AMR_ERR_ARG);
+    }
+    ck_assert_int_eq(amr_map_init(&m, 5, 5, AMR_MAP_MIN_RESOLUTION, 0, 0, g_buf, sizeof g_buf), AMR_OK);
+    ck_assert_int_eq(amr_map_init(&m, 5, 5, AMR_MAP_MAX_RESOLUTION, 0, 0, g_buf, sizeof g_buf), AMR_OK);
+    const float res = 0.05f, lim = AMR_MAP_MAX_ORIGIN_CELLS * res, over = nextafterf(lim, INFINITY);
+    const float origin_bad[][2] = {{over, 0}, {-over, 0}, {0, over}, {0, -over}, {1e30f, 0},
+                                   {0, NAN}, {-INFINITY, 0}};
+    for (size_t i = 0; i < sizeof origin_bad / sizeof origin_bad[0]; ++i) {
+        const float *o = origin_bad[i];
+        ck_assert_int_eq(amr_map_init(&m, 5, 5, res, o[0], o[1], g_buf, sizeof g_buf), AMR_ERR_ARG);
+        ck_assert_int_eq(amr_map_init_rom(&m, 5, 5, res, o[0], o[1], g_buf, sizeof g_buf), AMR_ERR_ARG);
+    }
+    ck_assert_int_eq(amr_map_init(&m, 5, 5, res, lim, -lim, g_buf, sizeof g_buf), AMR_OK);
+    ck_assert_int_eq(amr_map_init(&m, 5, 5, res, -lim, lim, g_buf, sizeof g_buf), AMR_OK);
+}
+END_TEST
+
 static Suite *optim_suite(void)
 {
     Suite *s = suite_create("optim");
@@ -808,6 +837,7 @@ static Suite *optim_suite(void)
     tcase_add_test(tm, path_cost_below_contract);
     tcase_add_test(tm, rng_deterministic_and_uniform);
     tcase_add_test(tm, map_init_errors);
+    tcase_add_test(tm, map_init_rejects_resolution_and_origin_out_of_range_edges);
     suite_add_tcase(s, tm);
     TCase *ts = tcase_create("single_steps");
     tcase_add_test(ts, pso_single_step_by_hand);

@@ -16,7 +16,12 @@ static amr_err_t map_setup(amr_map_t *map, uint16_t width, uint16_t height,
     if (map == NULL || buf == NULL || width == 0 || height == 0) {
         return AMR_ERR_ARG;
     }
-    if (!finitef(resolution) || resolution <= 0.0f || !finitef(origin_x) || !finitef(origin_y)) {
+    /* The ranges and why (map.h); written so that NaN fails them. */
+    if (!(resolution >= AMR_MAP_MIN_RESOLUTION && resolution <= AMR_MAP_MAX_RESOLUTION)) {
+        return AMR_ERR_ARG;
+    }
+    const float lim = AMR_MAP_MAX_ORIGIN_CELLS * resolution; /* exact: a power of two */
+    if (!(origin_x >= -lim && origin_x <= lim && origin_y >= -lim && origin_y <= lim)) {
         return AMR_ERR_ARG;
     }
     if (width > AMR_MAP_MAX_SIDE || height > AMR_MAP_MAX_SIDE) {

@@ -44,6 +44,44 @@
 #define AMR_MAP_FIELD_CAP 32u
 #define AMR_MAP_FIELD_BYTES(w, h) ((size_t)(w) * (size_t)(h))
 
+/* The geometry amr_map_init accepts (the host's loaders state the same
+ * ranges to the user: docs/architecture.md, "Value ranges"):
+ *
+ *   resolution in [AMR_MAP_MIN_RESOLUTION, AMR_MAP_MAX_RESOLUTION] =
+ *   [1e-3, 100] m per cell, and |origin_x|, |origin_y| <=
+ *   AMR_MAP_MAX_ORIGIN_CELLS x resolution (32768 cells).
+ *
+ * Why these keep the cell arithmetic exact enough (collide.c,
+ * collide_band.c, objective.c, search.c, baselines_*.c):
+ *  - No int32 overflow. Cell coordinates are u = (x - origin) / res (or
+ *    times 1 / res, which is finite: <= 1000; 1e-40 made it inf and the
+ *    floor of it overflowed an int32) of points that a check has already
+ *    put inside the map (collide.c's disc_inside, the planners' endpoint
+ *    checks), so |u| <= side <= 65535, widened by a clearance in cells
+ *    that is at most half a side (a larger disc fits nowhere and is
+ *    refused before any walk), a band of at most a few metres
+ *    (objective.c's 0.3 m: 300 cells at 1 mm) and margins of a few cells:
+ *    below 2^18, far inside the int32 range.
+ *  - No loss of float precision beyond a fraction of a cell. The extent
+ *    side x res <= 65535 x 100 m is finite, and so is every length on the
+ *    map. Map-relative coordinates are at most side x res, where a float's
+ *    spacing is at most side x 2^-24 res: 1/256 cell for a 65535-cell
+ *    side, 1/4096 for the default AMR_MAP_MAX_SIDE of 4096. A world
+ *    coordinate on the map is at most (32768 + side) res < 2^17 res in
+ *    magnitude, spacing <= res / 64 (< 2^16 res, res / 128, for the
+ *    default side): a point can be placed, and the origin subtracted, to
+ *    within a small fraction of a cell. (A map 100 m across with its
+ *    origin 500 km away, in UTM say, would have centimetre spacing:
+ *    refused.) 1e-30 m cells gave length 0 between distinct points, 1e28
+ *    an infinite length.
+ *  - 1 mm to 100 m covers every map a robot uses (the shipped ones are
+ *    0.03 to 1 m per cell) and keeps AMR_COLLIDE_TOL (2e-6 m) below
+ *    1/500 of a cell, so the checker's margins, stated in cells, stay
+ *    consistent with it. */
+#define AMR_MAP_MIN_RESOLUTION 1e-3f
+#define AMR_MAP_MAX_RESOLUTION 100.0f
+#define AMR_MAP_MAX_ORIGIN_CELLS 32768.0f
+
 typedef struct {
     uint16_t width;      /* cells along x */
     uint16_t height;     /* cells along y */
@@ -57,7 +95,9 @@ typedef struct {
 } amr_map_t;
 
 /* Sets up a map of free cells over buf. AMR_ERR_ARG for a zero size, a
- * non-finite or non-positive resolution, a non-finite origin or NULL;
+ * resolution outside [AMR_MAP_MIN_RESOLUTION, AMR_MAP_MAX_RESOLUTION] (or
+ * NaN), an origin coordinate beyond AMR_MAP_MAX_ORIGIN_CELLS cells of 0
+ * (or not finite) or NULL;
  * AMR_ERR_CAPACITY when buf_bytes < AMR_MAP_BYTES(w, h) or a side exceeds
  * AMR_MAP_MAX_SIDE. */
 amr_err_t amr_map_init(amr_map_t *map, uint16_t width, uint16_t height,
