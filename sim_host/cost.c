@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "ranges.h"
 
 static const char *const k_terms[4] = {"length", "clearance", "smooth", "energy"};
 
@@ -17,7 +18,7 @@ bool cost_parse(const char *opt, const char *spec, amr_objective_t *o, char *msg
         return false;
     }
     strcpy(buf, spec);
-    bool seen_length = false;
+    bool seen[4] = {false, false, false, false};
     float w[4] = {0, 0, 0, 0};
     char *save = NULL;
     for (char *tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
@@ -35,6 +36,11 @@ bool cost_parse(const char *opt, const char *spec, amr_objective_t *o, char *msg
             snprintf(msg, len, "%s: unknown term '%s' (length, clearance, smooth, energy)", opt, tok);
             return false;
         }
+        if (seen[k]) {
+            snprintf(msg, len, "%s: term '%s' given twice in '%.60s'", opt, k_terms[k], spec);
+            return false;
+        }
+        seen[k] = true;
         char name[40];
         snprintf(name, sizeof name, "%s %s", opt, k_terms[k]);
         if (!cli_float(name, eq + 1, &w[k], msg, len)) {
@@ -44,9 +50,13 @@ bool cost_parse(const char *opt, const char *spec, amr_objective_t *o, char *msg
             snprintf(msg, len, "%s: weight '%s' of %s is negative", opt, eq + 1, k_terms[k]);
             return false;
         }
-        seen_length = seen_length || k == 0;
+        if (!(w[k] <= (float)HOST_WEIGHT_MAX)) {
+            snprintf(msg, len, "%s: weight '%s' of %s is not in [0, %g]", opt, eq + 1,
+                     k_terms[k], (double)HOST_WEIGHT_MAX);
+            return false;
+        }
     }
-    o->w_length = seen_length ? w[0] : 1.0f;
+    o->w_length = seen[0] ? w[0] : 1.0f;
     o->w_clearance = w[1];
     o->w_smooth = w[2];
     o->w_energy = w[3];

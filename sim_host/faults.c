@@ -13,6 +13,27 @@ void sim_faults_init(sim_faults_t *f)
     f->hal.seed = 1u;
 }
 
+/* The kinds of --fault, in the order of the bits of sim_faults_t.given. */
+static const char *const k_kind_names[] = {"slip", "noise", "noise_theta", "drop", "delay",
+                                           "saturate"};
+#define N_KINDS (sizeof k_kind_names / sizeof k_kind_names[0])
+
+/* Is name a kind not given before? Marks it given; false with a message
+ * naming it otherwise (an unknown name is left to the caller). */
+static bool first_time(sim_faults_t *f, const char *opt, const char *name, char *msg, size_t len)
+{
+    for (unsigned i = 0; i < N_KINDS; ++i) {
+        if (strcmp(name, k_kind_names[i]) == 0) {
+            if (f->given & (1u << i)) {
+                snprintf(msg, len, "%s: fault '%s' given twice (each kind at most once)", opt, name);
+                return false;
+            }
+            f->given |= 1u << i;
+        }
+    }
+    return true;
+}
+
 bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *msg, size_t len)
 {
     const char *eq = strchr(spec, '=');
@@ -32,6 +53,9 @@ bool sim_faults_parse(sim_faults_t *f, const char *opt, const char *spec, char *
     char sub[256];
     float x = 0.0f;
     hal_host_faults_t *h = &f->hal;
+    if (!first_time(f, opt, name, msg, len)) {
+        return false;
+    }
     if (strcmp(name, "delay") == 0) {
         uint32_t d = 0;
         if (!cli_uint(opt, val, 0, HAL_HOST_MAX_DELAY, &d, sub, sizeof sub)) {

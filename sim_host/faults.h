@@ -16,6 +16,7 @@ typedef struct {
     hal_host_faults_t hal;
     bool noise_theta_set; /* else noise_theta = noise_xy / L */
     unsigned count;       /* --fault options given */
+    unsigned given;       /* bit i: kind i of faults.c's list given (once at most) */
     /* The firmware's side (mission config): the actuation delay it
      * compensates (--actuation-delay; by default the injected delay, as a
      * drive chain's latency is measured when the robot is commissioned) and

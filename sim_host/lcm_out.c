@@ -4,9 +4,49 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
+
+/* lcm_create(url) with liblcm's own stderr lines (1 to 3 for a bad URL,
+ * before ours) caught in a temporary file: on failure why gets the last
+ * of them (tcpq's first is "connecting..."), for our one line; on success
+ * they go to stderr as they were (a warning about an option, say). */
+static lcm_t *create_quietly(const char *url, char *why, size_t why_len)
+{
+    why[0] = '\0';
+    FILE *tmp = tmpfile();
+    int saved = tmp != NULL ? dup(STDERR_FILENO) : -1;
+    fflush(stderr);
+    if (saved < 0 || dup2(fileno(tmp), STDERR_FILENO) < 0) {
+        if (saved >= 0) {
+            close(saved);
+        }
+        if (tmp != NULL) {
+            fclose(tmp);
+        }
+        return lcm_create(url); /* cannot catch them: let them through */
+    }
+    lcm_t *lcm = lcm_create(url);
+    fflush(stderr);
+    dup2(saved, STDERR_FILENO);
+    close(saved);
+    rewind(tmp);
+    char line[256];
+    while (fgets(line, sizeof line, tmp) != NULL) {
+        if (lcm != NULL) {
+            fputs(line, stderr);
+            continue;
+        }
+        line[strcspn(line, "\r\n")] = '\0';
+        if (line[0] != '\0') {
+            snprintf(why, why_len, "%.150s", strncmp(line, "Error: ", 7) == 0 ? line + 7 : line);
+        }
+    }
+    fclose(tmp);
+    return lcm;
+}
 
 bool lcm_out_open(lcm_out_t *out, hal_ctx_t *hal, const char *url, const char *log_path,
                   char *msg, size_t msg_len)
@@ -26,9 +66,11 @@ bool lcm_out_open(lcm_out_t *out, hal_ctx_t *hal, const char *url, const char *l
                                    "file://, tcpq://)", url);
             return false;
         }
-        out->lcm = lcm_create(url);
+        char why[200];
+        out->lcm = create_quietly(url, why, sizeof why);
         if (out->lcm == NULL) {
-            snprintf(msg, msg_len, "--lcm-url: cannot open LCM URL '%s'", url);
+            snprintf(msg, msg_len, "--lcm-url: cannot open LCM URL '%s'%s%s%s", url,
+                     why[0] != '\0' ? " (" : "", why, why[0] != '\0' ? ")" : "");
             return false;
         }
     }

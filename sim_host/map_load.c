@@ -197,6 +197,33 @@ static amr_err_t parse_choice(yaml_ev_t *y, int field, const char *s, size_t len
     return AMR_OK;
 }
 
+/* The resolution's range (amr/map.h, which says why), compared as the
+ * float amr_map_init gets. */
+static bool resolution_in_range(double r)
+{
+    float f = host_fits_float(r) ? (float)r : 0.0f;
+    return f >= AMR_MAP_MIN_RESOLUTION && f <= AMR_MAP_MAX_RESOLUTION;
+}
+
+/* The origin's range, once the resolution is known: |x|, |y| at most
+ * AMR_MAP_MAX_ORIGIN_CELLS cells (amr/map.h), compared as floats as
+ * amr_map_init compares them. */
+static amr_err_t check_origin(const char *path, const yaml_fields_t *f, const host_msg_t *msg)
+{
+    const float lim = AMR_MAP_MAX_ORIGIN_CELLS * (float)f->resolution;
+    for (int i = 0; i < 2; ++i) {
+        float o = (float)f->origin[i];
+        if (!(o >= -lim && o <= lim)) {
+            return host_fail(msg, AMR_ERR_FORMAT,
+                             "%s: field 'origin': element %s %.9g is out of range: more than %g "
+                             "cells (%g m at resolution %.9g) from 0",
+                             path, i == 0 ? "x" : "y", f->origin[i],
+                             (double)AMR_MAP_MAX_ORIGIN_CELLS, (double)lim, f->resolution);
+        }
+    }
+    return AMR_OK;
+}
+
 /* Reads and checks the value of one field (all of its events) into the
  * yaml_fields_t ctx; name is field_names[field]. */
 static amr_err_t parse_field(yaml_ev_t *y, int field, const char *name, void *ctx)
@@ -238,10 +265,11 @@ static amr_err_t parse_field(yaml_ev_t *y, int field, const char *name, void *ct
         if (rc == AMR_OK && !(f->resolution > 0.0)) {
             rc = host_fail(&y->msg, AMR_ERR_FORMAT,
                            "%s: field 'resolution': value '%s' must be > 0", y->path, shown.s);
-        } else if (rc == AMR_OK &&
-                   (!host_fits_float(f->resolution) || (float)f->resolution <= 0.0f)) {
+        } else if (rc == AMR_OK && !resolution_in_range(f->resolution)) {
             rc = host_fail(&y->msg, AMR_ERR_FORMAT,
-                           "%s: field 'resolution': value '%s' is out of range", y->path, shown.s);
+                           "%s: field 'resolution': value '%s' is out of range [%g, %g] m per cell",
+                           y->path, shown.s, (double)AMR_MAP_MIN_RESOLUTION,
+                           (double)AMR_MAP_MAX_RESOLUTION);
         }
         break;
     case F_OCCUPIED:
@@ -293,6 +321,9 @@ static amr_err_t load_yaml(const char *path, yaml_fields_t *f, const host_msg_t 
         rc = host_fail(msg, AMR_ERR_FORMAT,
                        "%s: field 'free_thresh': value %.9g is greater than occupied_thresh %.9g",
                        path, f->free_thresh, f->occupied_thresh);
+    }
+    if (rc == AMR_OK) {
+        rc = check_origin(path, f, msg);
     }
     return rc;
 }

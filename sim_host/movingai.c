@@ -407,9 +407,14 @@ amr_err_t amr_movingai_map_load(const char *path, double resolution, amr_host_ma
     if (rc != AMR_OK) {
         return rc;
     }
-    if (!(resolution > 0.0 && resolution <= (double)FLT_MAX) || !((float)resolution > 0.0f)) {
-        return host_fail(&r.msg, AMR_ERR_ARG, "%s: resolution %.9g is not a finite number > 0",
-                         path, resolution);
+    /* amr/map.h's range, compared as the float amr_map_init gets */
+    float fres = resolution >= -(double)FLT_MAX && resolution <= (double)FLT_MAX
+                     ? (float)resolution
+                     : 0.0f;
+    if (!(fres >= AMR_MAP_MIN_RESOLUTION && fres <= AMR_MAP_MAX_RESOLUTION)) {
+        return host_fail(&r.msg, AMR_ERR_ARG,
+                         "%s: resolution %.9g is not a number in [%g, %g] m per cell", path,
+                         resolution, (double)AMR_MAP_MIN_RESOLUTION, (double)AMR_MAP_MAX_RESOLUTION);
     }
     size_t path_len = strlen(path);
     if (path_len >= sizeof out->image_path) {

@@ -29,7 +29,7 @@
 #define AMR_MOVINGAI_MAX_SIDE 65535u       /* largest map_width / map_height in a .scen */
 
 /* Loads a .map file into out (heap storage, free with amr_host_map_free)
- * with the given resolution (metres per cell, finite, > 0) and origin
+ * with the given resolution (metres per cell, in amr/map.h's range) and origin
  * (0, 0): cell (cx, cy) of the map model is MovingAI (x, y) = (cx, H-1-cy).
  * out->image_path is the .map path, out->resolution the resolution, origin,
  * thresholds and negate are 0, mode trinary. The sizes are checked against

@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "cost.h"
+#include "ranges.h"
 #include "scenario_load.h"
 
 enum {
@@ -132,12 +133,7 @@ static bool read_problem(int id, const char *opt, const char *v, host_cmd_t cmd,
     case O_GOAL: o->have_goal = true; return cli_pair(opt, v, o->goal, msg, len);
     case O_CLEARANCE:
         o->have_clearance = true;
-        if (!cli_float(opt, v, &o->req.clearance, msg, len)) return false;
-        if (o->req.clearance < 0.0f) {
-            snprintf(msg, len, "%s: '%s' is negative", opt, v);
-            return false;
-        }
-        return true;
+        return bounded_float(opt, v, 0.0f, HOST_CLEARANCE_MAX, false, &o->req.clearance, msg, len);
     case O_ALGO: return algo_option(opt, v, cmd, o, msg, len);
     case O_SEED: return cli_uint(opt, v, 0, UINT32_MAX, &o->req.seed, msg, len);
     case O_PARTICLES:
@@ -185,12 +181,16 @@ static bool read_run(int id, const char *opt, const char *v, options_t *o, char 
         if (!cli_uint(opt, v, 0, AMR_SCN_MAX_ROBOTS - 1, &u, msg, len)) return false;
         o->robot = (int32_t)u;
         return true;
-    case O_MAX_TIME: return bounded_float(opt, v, 0.0f, 36000.0f, true, &o->max_time, msg, len);
-    case O_PEER_TIMEOUT: return bounded_float(opt, v, 0.0f, 36000.0f, true, &o->peer_timeout, msg, len);
+    case O_MAX_TIME: return bounded_float(opt, v, 0.0f, HOST_TIME_MAX, true, &o->max_time, msg, len);
+    case O_PEER_TIMEOUT:
+        return bounded_float(opt, v, 0.0f, HOST_TIME_MAX, true, &o->peer_timeout, msg, len);
     case O_PEER_DROP: return bounded_float(opt, v, 0.0f, 0.9f, false, &o->peer_drop, msg, len);
     case O_LOG: o->log = v; return true;
     case O_LCM_URL: o->lcm_url = v; return true;
-    case O_HEADING: o->have_heading = true; return cli_float(opt, v, &o->heading, msg, len);
+    case O_HEADING:
+        o->have_heading = true;
+        return bounded_float(opt, v, -(float)HOST_HEADING_MAX, (float)HOST_HEADING_MAX, false,
+                             &o->heading, msg, len);
     case O_TRACKER_GAIN: return bounded_float(opt, v, 0.0f, 1.0f, true, &o->tracker_gain, msg, len);
     case O_FAULT: return sim_faults_parse(&o->faults, opt, v, msg, len);
     case O_FAULT_SEED: return cli_uint(opt, v, 0, UINT32_MAX, &o->faults.hal.seed, msg, len);
@@ -295,6 +295,24 @@ static int check_needs(host_cmd_t cmd, options_t *o)
     return -1;
 }
 
+/* The message for an option opt that this command does not take: another
+ * command's ("--paper: not an option of demo", which always runs the
+ * paper's five in paper mode), or none at all. */
+static void not_here(const char *opt, host_cmd_t cmd, char *msg, size_t len)
+{
+    static const char *const names[CMD_COUNT] = {"plan", "demo", "run", "bench"};
+    for (unsigned i = 0; i < N_OPTS; ++i) {
+        if (strcmp(opt + 2, k_opts[i].name) == 0 && strncmp(opt, "--", 2) == 0) {
+            snprintf(msg, len, "%s: not an option of %s%s (see --help)", opt, names[cmd],
+                     cmd == CMD_DEMO && k_opts[i].id == O_PAPER
+                         ? ": it always runs the paper's five in paper mode"
+                         : "");
+            return;
+        }
+    }
+    snprintf(msg, len, "unknown option '%s' (see --help)", opt);
+}
+
 /* The option at argv[at] as typed (up to '='). */
 static void typed(const char *arg, char *out, size_t len)
 {
@@ -336,7 +354,7 @@ int parse_options(int argc, char **argv, host_cmd_t cmd, const char *const help[
             if (flag != NULL) {
                 snprintf(msg, sizeof msg, "%s: takes no value", flag);
             } else {
-                snprintf(msg, sizeof msg, "unknown option '%s' (see --help)", opt);
+                not_here(opt, cmd, msg, sizeof msg);
             }
             return usage_error(msg);
         }

@@ -14,6 +14,7 @@
 #include "sim.h"
 #include "sim_json.h"
 #include "sim_remote.h"
+#include "ranges.h"
 
 static const char k_run_usage[] =
     "usage: amr_sim run --map FILE --start X,Y --goal X,Y [options]\n"
@@ -53,18 +54,20 @@ static const char k_run_options[] =
     "  --iterations, --waypoints, --paper, --polish, --memory, --cost: the\n"
     "  summary's \"objective\" is the planned path's at the planning\n"
     "  clearance), and\n"
-    "  --heading TH      initial heading, rad (default: aligned with the path;\n"
-    "                    with --scenario, of the robots whose start has none)\n"
+    "  --heading TH      initial heading, rad, |TH| <= " HOST_STR(HOST_HEADING_MAX) " (one turn; default:\n"
+    "                    aligned with the path; with --scenario, of the robots\n"
+    "                    whose start has none)\n"
     "  --tracker-gain G  fraction of the pose error corrected per period, (0, 1];\n"
     "                    default 1 (deadbeat, exact on the noise-free plant);\n"
     "                    lower it under pose noise (command delay is compensated:\n"
     "                    --fault delay=N sets the firmware's actuation delay)\n"
-    "  --max-time S      simulated seconds before giving up (default 4000, 600\n"
-    "                    with --scenario)\n"
+    "  --max-time S      simulated seconds before giving up, (0, " HOST_STR(HOST_TIME_MAX) "] (default 4000,\n"
+    "                    600 with --scenario)\n"
     "  --robot ID        run only this robot of the scenario; the others are\n"
     "                    separate processes on the same --lcm-url (required\n"
     "                    then, e.g. udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --peer-timeout S  --robot: wall seconds to wait for a peer's STATE (default 10)\n"
+    "  --peer-timeout S  --robot: wall seconds to wait for a peer's STATE, (0, " HOST_STR(HOST_TIME_MAX) "]\n"
+    "                    (default 10)\n"
     "  --realtime        one period per Ts of wall time (0.2 s: 5 Hz), as a robot\n"
     "                    runs; late_periods counts those that ran late\n"
     "  --peer-drop P     drop each peer STATE a robot receives with probability P,\n"
@@ -188,6 +191,10 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     w->map_name = scn->map_path;
     w->name = scn->name;
     w->clearance = o->have_clearance || scn_path == NULL ? o->req.clearance : scn->clearance;
+    if (scn_path != NULL && o->have_clearance &&
+        amr_scenario_check_starts(scn, scn_path, w->clearance, msg, sizeof msg) != AMR_OK) {
+        return usage_error(msg); /* --clearance wider than the file's */
+    }
     w->events = scn->event;
     w->n_events = scn->n_events;
     w->only = o->robot;

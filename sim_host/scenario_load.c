@@ -19,7 +19,10 @@
 
 #include <yaml.h>
 
+#include "amr/kinematics.h"
+#include "amr/mathf.h"
 #include "host_text.h"
+#include "ranges.h"
 #include "yaml_ev.h"
 
 /* Longest field path, e.g. "events[31].rect[3]". */
@@ -82,10 +85,11 @@ static amr_err_t parse_sequence(yaml_ev_t *c, const char *field, const char *wan
 }
 
 typedef struct {
-    const char *label; /* the field, e.g. "robots[0].start" */
-    size_t max;        /* elements at most */
-    const char *shape; /* the expected form in messages, e.g. "[x, y]" */
-    double *v;         /* max elements */
+    const char *label;   /* the field, e.g. "robots[0].start" */
+    size_t max;          /* elements at most */
+    const char *shape;   /* the expected form in messages, e.g. "[x, y]" */
+    double *v;           /* max elements */
+    const double *bound; /* max elements: |v[i]| <= bound[i] (ranges.h) */
 } vector_t;
 
 /* Element `index` of a vector: a number. */
@@ -102,17 +106,27 @@ static amr_err_t vector_element(yaml_ev_t *c, yaml_event_t *ev, uint32_t index, 
     }
     snprintf(elem, sizeof elem, "%s[%lu]", vec->label, (unsigned long)index);
     amr_err_t rc = yaml_ev_as_scalar(c, ev, elem, "a number");
-    return rc != AMR_OK ? rc : scalar_number(c, ev, elem, &vec->v[index], &sh);
+    rc = rc != AMR_OK ? rc : scalar_number(c, ev, elem, &vec->v[index], &sh);
+    double b = vec->bound[index];
+    if (rc == AMR_OK && !(vec->v[index] >= -b && vec->v[index] <= b)) {
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is out of range [%g, %g]",
+                       c->path, elem, sh.s, -b, b);
+    }
+    return rc;
 }
 
-/* A sequence of min..max numbers, element i labelled label[i]; shape names
- * the expected form in messages, e.g. "[x, y]". */
+/* The bounds of vectors (ranges.h): coordinates, and [x, y, theta]. */
+static const double k_coords[4] = {HOST_COORD_MAX, HOST_COORD_MAX, HOST_COORD_MAX, HOST_COORD_MAX};
+static const double k_pose[3] = {HOST_COORD_MAX, HOST_COORD_MAX, HOST_HEADING_MAX};
+
+/* A sequence of min..max numbers, element i labelled label[i] and within
+ * +-bound[i]; shape names the expected form in messages, e.g. "[x, y]". */
 static amr_err_t get_vector(yaml_ev_t *c, const char *label, size_t min, size_t max,
-                            const char *shape, double *v, size_t *n)
+                            const char *shape, const double *bound, double *v, size_t *n)
 {
     char want[64];
     snprintf(want, sizeof want, "a sequence %s", shape);
-    vector_t vec = {label, max, shape, v};
+    vector_t vec = {label, max, shape, v, bound};
     uint32_t count = 0;
     amr_err_t rc = parse_sequence(c, label, want, vector_element, &vec, &count);
     *n = count;
@@ -246,7 +260,7 @@ static amr_err_t robot_field(yaml_ev_t *c, int field, const char *label, void *c
         r->id = rc == AMR_OK ? (int32_t)id : 0;
         break;
     case R_START:
-        rc = get_vector(c, label, 2, 3, "[x, y] or [x, y, theta]", v, &n);
+        rc = get_vector(c, label, 2, 3, "[x, y] or [x, y, theta]", k_pose, v, &n);
         if (rc == AMR_OK) {
             r->start[0] = to_float(v[0]);
             r->start[1] = to_float(v[1]);
@@ -255,7 +269,7 @@ static amr_err_t robot_field(yaml_ev_t *c, int field, const char *label, void *c
         }
         break;
     case R_GOAL:
-        rc = get_vector(c, label, 2, 2, "[x, y]", v, &n);
+        rc = get_vector(c, label, 2, 2, "[x, y]", k_coords, v, &n);
         if (rc == AMR_OK) {
             r->goal[0] = to_float(v[0]);
             r->goal[1] = to_float(v[1]);
@@ -341,6 +355,10 @@ static amr_err_t event_field(yaml_ev_t *c, int field, const char *label, void *c
         if (rc == AMR_OK && !(*dst->t >= 0.0)) {
             rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' must be >= 0",
                            c->path, label, dst->t_text->s);
+        } else if (rc == AMR_OK && !(*dst->t <= HOST_TIME_MAX)) {
+            rc = host_fail(&c->msg, AMR_ERR_FORMAT,
+                           "%s: field '%s': value '%s' is out of range [0, %g] s", c->path, label,
+                           dst->t_text->s, (double)HOST_TIME_MAX);
         }
         dst->event->t = rc == AMR_OK ? to_float(*dst->t) : 0.0f;
         break;
@@ -363,7 +381,7 @@ static amr_err_t event_field(yaml_ev_t *c, int field, const char *label, void *c
         break;
     case E_RECT:
     default:
-        rc = get_vector(c, label, 4, 4, "[x0, y0, x1, y1]", v, &n);
+        rc = get_vector(c, label, 4, 4, "[x0, y0, x1, y1]", k_coords, v, &n);
         for (int k = 0; rc == AMR_OK && k < 4; ++k) {
             dst->event->rect[k] = to_float(v[k]);
         }
@@ -538,6 +556,10 @@ static amr_err_t top_field(yaml_ev_t *c, int field, const char *label, void *ctx
         if (rc == AMR_OK && !(v >= 0.0)) {
             rc = host_fail(&c->msg, AMR_ERR_FORMAT,
                            "%s: field 'clearance': value '%s' must be >= 0", c->path, sh.s);
+        } else if (rc == AMR_OK && !(v <= HOST_CLEARANCE_MAX)) {
+            rc = host_fail(&c->msg, AMR_ERR_FORMAT,
+                           "%s: field 'clearance': value '%s' is out of range [0, %g] m", c->path,
+                           sh.s, (double)HOST_CLEARANCE_MAX);
         }
         if (rc == AMR_OK) {
             top->out->clearance = to_float(v);
@@ -573,6 +595,38 @@ static amr_err_t parse_top(yaml_ev_t *c, amr_scenario_t *out)
     return rc;
 }
 
+/* ------------------------------------------------------------------ */
+/* Starts apart                                                        */
+
+amr_err_t amr_scenario_check_starts(const amr_scenario_t *s, const char *path, float clearance,
+                                    char *msg, size_t msg_len)
+{
+    amr_robot_params_t body;
+    amr_robot_params_paper(&body);
+    /* what the fleet keeps between robots: two discs of the clearance, and
+     * never less than two bodies (L / 2 each) */
+    const float half = clearance > 0.5f * body.L ? clearance : 0.5f * body.L;
+    for (uint32_t i = 1; i < s->n_robots; ++i) {
+        for (uint32_t j = 0; j < i; ++j) {
+            const amr_scn_robot_t *a = &s->robot[j], *b = &s->robot[i];
+            float d = amr_normf(b->start[0] - a->start[0], b->start[1] - a->start[1]);
+            if (!(d >= 2.0f * half)) {
+                if (msg != NULL && msg_len > 0) {
+                    snprintf(msg, msg_len,
+                             "%s: field 'robots[%lu].start': robots[%lu] (id %ld) starts %.9g m "
+                             "from robots[%lu] (id %ld), closer than %.9g m = 2 max(clearance "
+                             "%.9g, body radius %.9g): their discs overlap",
+                             path, (unsigned long)i, (unsigned long)i, (long)b->id, (double)d,
+                             (unsigned long)j, (long)a->id, (double)(2.0f * half),
+                             (double)clearance, (double)(0.5f * body.L));
+                }
+                return AMR_ERR_FORMAT;
+            }
+        }
+    }
+    return AMR_OK;
+}
+
 amr_err_t amr_scenario_load(const char *path, amr_scenario_t *out, char *msg, size_t msg_len)
 {
     host_msg_t m;
@@ -593,6 +647,9 @@ amr_err_t amr_scenario_load(const char *path, amr_scenario_t *out, char *msg, si
             rc = yaml_ev_end_document(&c);
         }
         yaml_ev_close(&c);
+    }
+    if (rc == AMR_OK) {
+        rc = amr_scenario_check_starts(out, path, out->clearance, msg, msg_len);
     }
     if (rc != AMR_OK) {
         memset(out, 0, sizeof *out);

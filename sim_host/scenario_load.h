@@ -6,23 +6,26 @@
  *   description: ...             # optional string (ignored)
  *   map: ../case_b.yaml          # required; relative to this file's directory;
  *                                #   .yaml / .yml (map_server) or .map (MovingAI)
- *   clearance: 0.15              # optional finite number >= 0 (default 0.15 m)
+ *   clearance: 0.15              # optional number in [0, 10] (default 0.15 m)
  *   robots:                      # required sequence of 1..AMR_SCN_MAX_ROBOTS
  *     - id: 0                    # required integer 0..7, unique
- *       start: [1.35, 3.70]      # required [x, y] or [x, y, theta] (m, rad)
- *       goal: [4.50, 6.50]       # required [x, y] (m)
+ *       start: [1.35, 3.70]      # required [x, y] or [x, y, theta] (m, rad; |x|, |y|
+ *                                #   <= 1e7, |theta| <= 6.2832); starts at least
+ *                                #   2 max(clearance, 0.125) apart
+ *       goal: [4.50, 6.50]       # required [x, y] (m, |x|, |y| <= 1e7)
  *       planner: hfamcpso        # optional string, 1..15 bytes (not checked
  *                                #   against the algorithm names here)
  *   events:                      # optional sequence of <= AMR_SCN_MAX_EVENTS,
- *     - t: 5.0                   #   required finite >= 0 (s), non-decreasing
+ *     - t: 5.0                   #   required in [0, 36000] (s), non-decreasing
  *       action: appear           #   required: appear | vanish
- *       rect: [2.0, 3.0, 2.5, 4.0]  # required [x0, y0, x1, y1], x0 < x1, y0 < y1
+ *       rect: [2.0, 3.0, 2.5, 4.0]  # required [x0, y0, x1, y1], x0 < x1, y0 < y1,
+ *                                #   each within +-1e7 m
  *   paper: {...}                 # optional mapping of anything (read by the
  *                                #   Python tools); skipped, but it must be
  *                                #   well-formed YAML without aliases
  *
  * Unknown and duplicate fields are errors (outside `paper`), as are aliases
- * anywhere. Numbers follow the map loader's rules: plain decimals, finite,
+ * anywhere. The ranges are sim_host/ranges.h's. Numbers follow the map loader's rules: plain decimals, finite,
  * representable as float (quoted numbers are accepted, as there). The
  * loader resolves the map's path; it does not load the map. */
 #ifndef AMR_HOST_SCENARIO_LOAD_H
@@ -81,5 +84,15 @@ typedef struct {
  *   "scn/b.yaml: field 'robots[1].start[0]': value 'abc' is not a number"
  * and leaves *out zeroed. msg may be NULL. */
 amr_err_t amr_scenario_load(const char *path, amr_scenario_t *out, char *msg, size_t msg_len);
+
+/* Are the robots' starts apart? Two robots whose starts are closer than
+ * 2 max(clearance, L / 2) (L / 2 the paper robot's radius, 0.125 m) would
+ * overlap from the first period and never untangle: AMR_ERR_FORMAT and one
+ * line in msg (may be NULL) naming path, the two robots and their distance.
+ * Goals may coincide with other robots' starts (a robot parked on
+ * another's goal). amr_scenario_load checks its file's clearance; run
+ * checks again when --clearance overrides it. */
+amr_err_t amr_scenario_check_starts(const amr_scenario_t *s, const char *path, float clearance,
+                                    char *msg, size_t msg_len);
 
 #endif

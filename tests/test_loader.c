@@ -625,7 +625,20 @@ static const yaml_case_t YAML_CASES[] = {
     {"y_res_tiny.yaml", ALL_BUT_RES "resolution: 1e-60\n", AMR_ERR_FORMAT, "out of range"},
     {"y_res_huge.yaml", ALL_BUT_RES "resolution: 1e300\n", AMR_ERR_FORMAT, "out of range"},
     {"y_res_extent.yaml", ALL_BUT_RES "resolution: 1e38\n", AMR_ERR_FORMAT,
-     "cannot build a 4 x 3 map with resolution 1e+38"},
+     "field 'resolution': value '1e38' is out of range [0.001, 100] m per cell"},
+    /* the ranges of amr/map.h: 1e-40 overflowed an int32 in collide.c, 1e-30
+     * gave length 0 between distinct points, 1e28 an infinite length */
+    {"y_res_subnormal.yaml", ALL_BUT_RES "resolution: 1e-40\n", AMR_ERR_FORMAT,
+     "field 'resolution': value '1e-40' is out of range [0.001, 100]"},
+    {"y_res_1e-30.yaml", ALL_BUT_RES "resolution: 1e-30\n", AMR_ERR_FORMAT, "'1e-30' is out of range"},
+    {"y_res_1e28.yaml", ALL_BUT_RES "resolution: 1e28\n", AMR_ERR_FORMAT, "'1e28' is out of range"},
+    {"y_res_below_mm.yaml", ALL_BUT_RES "resolution: 0.00099\n", AMR_ERR_FORMAT, "out of range"},
+    {"y_res_above_100.yaml", ALL_BUT_RES "resolution: 100.001\n", AMR_ERR_FORMAT, "out of range"},
+    {"y_origin_far.yaml", ALL_BUT_ORIGIN "origin: [0.0, -1638.5, 0.0]\n", AMR_ERR_FORMAT,
+     "field 'origin': element y -1638.5 is out of range: more than 32768 cells (1638.4 m at "
+     "resolution 0.05) from 0"},
+    {"y_origin_1e30.yaml", ALL_BUT_ORIGIN "origin: [1e30, 0.0, 0.0]\n", AMR_ERR_FORMAT,
+     "field 'origin': element x 1e+30 is out of range"},
     /* origin */
     {"y_origin_2.yaml", ALL_BUT_ORIGIN "origin: [1.0, 2.0]\n", AMR_ERR_FORMAT,
      "field 'origin': has 2 elements"},

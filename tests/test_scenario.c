@@ -1044,7 +1044,7 @@ START_TEST(test_mai_map_args_and_io)
     amr_host_map_t m;
     write_text("mai_args.map", MAI_HEADER MAI_ROWS);
     tmp_path(path, "mai_args.map");
-    static const double bad_res[] = {0.0, -1.0, 1e-60, 1e300};
+    static const double bad_res[] = {0.0, -1.0, 1e-60, 1e300, 1e-40, 9.9e-4, 100.5, 1e38};
     for (size_t i = 0; i < sizeof bad_res / sizeof bad_res[0]; ++i) {
         memset(&m, 0xa5, sizeof m);
         ck_assert_int_eq(amr_movingai_map_load(path, bad_res[i], &m, msg, sizeof msg),
@@ -1054,10 +1054,6 @@ START_TEST(test_mai_map_args_and_io)
     }
     ck_assert_int_eq(amr_movingai_map_load(path, NAN, &m, msg, sizeof msg), AMR_ERR_ARG);
     ck_assert_int_eq(amr_movingai_map_load(path, INFINITY, &m, msg, sizeof msg), AMR_ERR_ARG);
-    /* a resolution whose extent overflows a float: amr_map_init refuses */
-    ck_assert_int_ne(amr_movingai_map_load(path, 1e38, &m, msg, sizeof msg), AMR_OK);
-    ck_assert_ptr_null(m.storage);
-    assert_msg("huge resolution", msg, "mai_args.map", "cannot build a 5 x 3 map");
     ck_assert_int_eq(amr_movingai_map_load(NULL, 1.0, &m, msg, sizeof msg), AMR_ERR_ARG);
     ck_assert_int_eq(amr_movingai_map_load(path, 1.0, NULL, msg, sizeof msg), AMR_ERR_ARG);
     ck_assert_int_eq(amr_movingai_map_load(path, 1.0, &m, NULL, 0), AMR_OK);
