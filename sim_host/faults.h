@@ -33,7 +33,7 @@ typedef struct {
 
 /* Help text of the two options (for run --help). */
 #define SIM_FAULTS_HELP                                                              \
-    "  --fault SPEC      inject a fault into the plant (repeatable):\n"               \
+    "  --fault SPEC      inject a fault into the plant (repeatable, each kind once):\n"               \
     "                      slip=F        wheels deliver (1 - F) of the speed, F in [0, 0.5]\n" \
     "                      noise=S       pose noise: std S m on x, y and S/L rad on theta\n" \
     "                      noise_theta=T heading noise std T rad (instead of S/L)\n"  \
