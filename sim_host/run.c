@@ -173,6 +173,11 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
         if (amr_scenario_load(scn_path, scn, msg, sizeof msg) != AMR_OK) {
             return usage_error(msg);
         }
+        /* the starts again at a --clearance wider than the file's */
+        if (o->have_clearance && amr_scenario_check_starts(scn, scn_path, o->req.clearance, msg,
+                                                           sizeof msg) != AMR_OK) {
+            return usage_error(msg);
+        }
     } else {
         one_robot(o, scn);
     }
@@ -191,10 +196,6 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     w->map_name = scn->map_path;
     w->name = scn->name;
     w->clearance = o->have_clearance || scn_path == NULL ? o->req.clearance : scn->clearance;
-    if (scn_path != NULL && o->have_clearance &&
-        amr_scenario_check_starts(scn, scn_path, w->clearance, msg, sizeof msg) != AMR_OK) {
-        return usage_error(msg); /* --clearance wider than the file's */
-    }
     w->events = scn->event;
     w->n_events = scn->n_events;
     w->only = o->robot;
