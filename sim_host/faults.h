@@ -16,6 +16,7 @@ typedef struct {
     hal_host_faults_t hal;
     bool noise_theta_set; /* else noise_theta = noise_xy / L */
     unsigned count;       /* --fault options given */
+    unsigned given;       /* bit i: kind i of faults.c's list given (once at most) */
     /* The firmware's side (mission config): the actuation delay it
      * compensates (--actuation-delay; by default the injected delay, as a
      * drive chain's latency is measured when the robot is commissioned) and
@@ -32,7 +33,7 @@ typedef struct {
 
 /* Help text of the two options (for run --help). */
 #define SIM_FAULTS_HELP                                                              \
-    "  --fault SPEC      inject a fault into the plant (repeatable):\n"               \
+    "  --fault SPEC      inject a fault into the plant (repeatable, each kind once):\n"               \
     "                      slip=F        wheels deliver (1 - F) of the speed, F in [0, 0.5]\n" \
     "                      noise=S       pose noise: std S m on x, y and S/L rad on theta\n" \
     "                      noise_theta=T heading noise std T rad (instead of S/L)\n"  \
