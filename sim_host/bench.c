@@ -13,6 +13,7 @@
 #include "json_out.h"
 #include "movingai.h"
 #include "options.h"
+#include "output.h"
 #include "planners.h"
 #include "scenario_load.h"
 #include "stats.h"
@@ -81,6 +82,13 @@ typedef struct {
     uint32_t best_it;
     bool ok;
 } run_t;
+
+/* The outputs of a seed bench, each with the errno of its first failed
+ * write (output.h). */
+typedef struct {
+    FILE *csv, *md; /* csv NULL without --csv; md stdout without --md */
+    int csv_err, md_err;
+} bench_out_t;
 
 static problem_t g_prob[MAX_PROBLEMS];
 static run_t g_runs[OPT_MAX_SEEDS];
@@ -176,10 +184,28 @@ static int bench_problems(const options_t *o, uint32_t *np)
     return -1;
 }
 
+/* One run's CSV row: the text fields quoted where they need it (RFC 4180). */
+static void csv_run_row(bench_out_t *out, const char *algo, const problem_t *p,
+                        const amr_plan_request_t *req, const host_result_t *res, double ratio,
+                        const amr_objective_terms_t *tm)
+{
+    FILE *f = out->csv;
+    int *e = &out->csv_err;
+    out_csv_field(f, e, algo, ',');
+    out_csv_field(f, e, p->name, ',');
+    out_csv_field(f, e, p->map, ',');
+    out_printf(f, e, "%d,%u,%d,%.9g,%.9g,%.9g,%u,%u,%u,%.6f,%.9g,%.9g,%.9g,%.9g\n", p->robot,
+               (unsigned)req->seed, res->success ? 1 : 0,
+               res->success ? (double)res->length : (double)NAN, (double)p->lstar, ratio,
+               (unsigned)res->best_iteration, (unsigned)res->iterations,
+               (unsigned)res->evaluations, res->ms, (double)tm->length, (double)tm->clearance,
+               (double)tm->smooth, (double)tm->energy);
+}
+
 /* One algorithm on problem p for every seed: a CSV row per run, a Markdown
  * row of the statistics. Returns EXIT_SUCCESS or an exit status. */
 static int bench_algo(const char *algo, problem_t *p, amr_plan_request_t *req, uint32_t seeds,
-                      uint32_t seed0, host_memory_t memory, FILE *csv, FILE *md, bool tty)
+                      uint32_t seed0, host_memory_t memory, bench_out_t *out, bool tty)
 {
     host_result_t res;
     uint32_t ok = 0;
@@ -195,19 +221,14 @@ static int bench_algo(const char *algo, problem_t *p, amr_plan_request_t *req, u
         r->ms = res.ms;
         r->best_it = res.best_iteration;
         ok += r->ok;
-        if (csv) {
+        if (out->csv) {
             double ratio = r->ok && isfinite(p->lstar) ? (double)res.length / (double)p->lstar : (double)NAN;
             /* every term of the objective (objective.h), whatever the weights */
             amr_objective_terms_t tm = {NAN, NAN, NAN, NAN};
             if (r->ok) {
                 amr_objective_terms(&g_bench_obj, req->map, req->clearance, res.path, res.n, &tm);
             }
-            fprintf(csv, "%s,%s,%s,%d,%u,%d,%.9g,%.9g,%.9g,%u,%u,%u,%.6f,%.9g,%.9g,%.9g,%.9g\n",
-                    algo, p->name, p->map, p->robot, (unsigned)req->seed, r->ok ? 1 : 0,
-                    r->ok ? (double)res.length : (double)NAN, (double)p->lstar, ratio,
-                    (unsigned)res.best_iteration, (unsigned)res.iterations,
-                    (unsigned)res.evaluations, res.ms, (double)tm.length,
-                    (double)tm.clearance, (double)tm.smooth, (double)tm.energy);
+            csv_run_row(out, algo, p, req, &res, ratio, &tm);
         }
         if (tty) {
             fprintf(stderr, "\r%s: %s seed %u/%u   ", p->name, algo, (unsigned)(s + 1), (unsigned)seeds);
@@ -229,13 +250,13 @@ static int bench_algo(const char *algo, problem_t *p, amr_plan_request_t *req, u
     }
     double med_ms = host_median(mss, seeds);
     if (k == 0) {
-        fprintf(md, "| %s | 0/%u | - | - | - | - | - | %.2f |\n", algo, (unsigned)seeds, med_ms);
+        out_printf(out->md, &out->md_err, "| %s | 0/%u | - | - | - | - | - | %.2f |\n", algo, (unsigned)seeds, med_ms);
         return EXIT_SUCCESS;
     }
     double mean = sum / k, sd = k > 1 ? sqrt(fmax(0.0, (sum2 - k * mean * mean) / (k - 1))) : 0.0;
     char ratio[32] = "-";
     if (isfinite(p->lstar)) snprintf(ratio, sizeof ratio, "%.4f", best / (double)p->lstar);
-    fprintf(md, "| %s | %u/%u | %.4f | %.4f ± %.4f | %.4f | %s | %.0f | %.2f |\n", algo,
+    out_printf(out->md, &out->md_err, "| %s | %u/%u | %.4f | %.4f ± %.4f | %.4f | %s | %.0f | %.2f |\n", algo,
             (unsigned)ok, (unsigned)seeds, best, mean, sd, worst, ratio, host_median(its, k), med_ms);
     return EXIT_SUCCESS;
 }
@@ -263,12 +284,13 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
     }
     rc = EXIT_SUCCESS;
     bool tty = isatty(2);
+    bench_out_t out = {csv, md, 0, 0};
     if (csv) {
-        fprintf(csv, "algorithm,problem,map,robot,seed,solved,length,lstar,ratio,best_iteration,"
+        out_printf(csv, &out.csv_err, "algorithm,problem,map,robot,seed,solved,length,lstar,ratio,best_iteration,"
                      "iterations,evaluations,time_ms,term_length,term_clearance,term_smooth,"
                      "term_energy\n");
     }
-    fprintf(md, "# amr_sim bench\n\n%s mode; seeds %u..%u; L* from %s.\n",
+    out_printf(md, &out.md_err, "# amr_sim bench\n\n%s mode; seeds %u..%u; L* from %s.\n",
             base->paper ? "Paper" : "Default", (unsigned)o->seed0, (unsigned)(o->seed0 + seeds - 1),
             lstar_algo);
     for (uint32_t pi = 0; pi < np && rc == EXIT_SUCCESS; ++pi) {
@@ -292,24 +314,23 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
                 p->lstar = res.length;
             }
         }
-        fprintf(md, "\n## %s\n\nmap `%s`, start (%.3f, %.3f), goal (%.3f, %.3f), clearance %.3f m\n\n",
+        out_printf(md, &out.md_err, "\n## %s\n\nmap `%s`, start (%.3f, %.3f), goal (%.3f, %.3f), clearance %.3f m\n\n",
                 p->name, p->map, (double)p->start[0], (double)p->start[1], (double)p->goal[0],
                 (double)p->goal[1], (double)p->clearance);
         if (isfinite(p->lstar)) {
-            fprintf(md, "L* = %.4f m (%s)\n\n", (double)p->lstar, lstar_algo);
+            out_printf(md, &out.md_err, "L* = %.4f m (%s)\n\n", (double)p->lstar, lstar_algo);
         }
-        fprintf(md, "| algorithm | success | best (m) | mean ± std (m) | worst (m) | best/L* | "
+        out_printf(md, &out.md_err, "| algorithm | success | best (m) | mean ± std (m) | worst (m) | best/L* | "
                     "median best iter. | median time (ms) |\n");
-        fprintf(md, "|---|---|---|---|---|---|---|---|\n");
+        out_printf(md, &out.md_err, "|---|---|---|---|---|---|---|---|\n");
         for (unsigned ai = 0; ai < na && rc == EXIT_SUCCESS; ++ai) {
-            rc = bench_algo(algos[ai], p, &req, seeds, o->seed0, o->memory, csv, md, tty);
+            rc = bench_algo(algos[ai], p, &req, seeds, o->seed0, o->memory, &out, tty);
         }
         amr_host_map_free(&p->hm);
     }
     if (tty) fputs("\n", stderr);
-    if (csv && fclose(csv) != 0) rc = usage_error("--csv: write failed");
-    if (md != stdout && fclose(md) != 0) rc = usage_error("--md: write failed");
-    return rc;
+    rc = out_close(csv, "--csv", o->csv, out.csv_err, rc);
+    return out_close(md, md == stdout ? NULL : "--md", o->md, out.md_err, rc);
 }
 
 int cmd_bench(int argc, char **argv)
@@ -327,7 +348,7 @@ int cmd_bench(int argc, char **argv)
         jset(j, "amr_ga_t", json_integer((json_int_t)sizeof(amr_ga_t)));
         jset(j, "amr_grid_ws_t", json_integer((json_int_t)sizeof(amr_grid_ws_t)));
         jset(j, "amr_visgraph_ws_t", json_integer((json_int_t)sizeof(amr_visgraph_ws_t)));
-        return json_print(stdout, j) ? EXIT_SUCCESS : usage_error("stdout: write failed");
+        return json_print_stdout(j);
     }
     char msg[MSG_LEN];
     static char algo_buf[512];

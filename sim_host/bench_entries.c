@@ -10,33 +10,46 @@
 #include "json_out.h"
 #include "movingai.h"
 #include "options.h"
+#include "output.h"
 #include "scenario_load.h"
 #include "stats.h"
 
-static void write_path_json(FILE *f, uint32_t line, const char *algo, const float *xy, uint32_t n)
+/* One path as a JSON line of --paths; a path json_print refuses (its one
+ * line is out) fails the bench and ends the file. */
+static void write_path_json(entry_bench_t *b, uint32_t line, const char *algo, const float *xy,
+                            uint32_t n)
 {
+    if (b->refused) {
+        return;
+    }
     json_t *j = json_object();
     jset(j, "line", json_integer(line));
     jset(j, "algorithm", jstr(algo));
     jset(j, "waypoints", jpoints(xy, n));
-    json_print(f, j); /* a failed write shows at fclose */
+    b->refused = json_print(b->paths, &b->paths_err, j) != EXIT_SUCCESS;
 }
 
-/* One CSV row: quoted text fields (a quote inside becomes two). */
-static void csv_row(FILE *f, uint32_t line, const char *map, const float s[2], const float g[2],
-                    double octile, const char *algo, const char *status, const char *reason,
-                    double len, double lstar, double ms, const char *seed, int corridor)
+/* One CSV row, every text field quoted where it needs it (RFC 4180). */
+static void csv_row(entry_bench_t *b, uint32_t line, const char *map, const float s[2],
+                    const float g[2], double octile, const char *algo, const char *status,
+                    const char *reason, double len, double lstar, double ms, const char *seed,
+                    int corridor)
 {
+    FILE *f = b->csv;
+    int *e = &b->csv_err;
     if (f == NULL) {
         return;
     }
-    fprintf(f, "%u,\"", (unsigned)line);
-    for (const char *q = map; *q; ++q) fputs(*q == '"' ? "\"\"" : (char[2]){*q, 0}, f);
-    fprintf(f, "\",%.9g,%.9g,%.9g,%.9g,%.9g,%s,%s,\"", (double)s[0], (double)s[1], (double)g[0],
-            (double)g[1], octile, algo, status);
-    for (const char *q = reason; *q; ++q) fputs(*q == '"' ? "\"\"" : (char[2]){*q, 0}, f);
-    fprintf(f, "\",%.9g,%.9g,%.9g,%.9g,%.6f,%s,%d\n", len, lstar, len / lstar, len / octile, ms,
-            seed, corridor);
+    out_printf(f, e, "%u,", (unsigned)line);
+    out_csv_field(f, e, map, ',');
+    out_printf(f, e, "%.9g,%.9g,%.9g,%.9g,%.9g,", (double)s[0], (double)s[1], (double)g[0],
+               (double)g[1], octile);
+    out_csv_field(f, e, algo, ',');
+    out_csv_field(f, e, status, ',');
+    out_csv_field(f, e, reason, ',');
+    out_printf(f, e, "%.9g,%.9g,%.9g,%.9g,%.6f,", len, lstar, len / lstar, len / octile, ms);
+    out_csv_field(f, e, seed, ',');
+    out_printf(f, e, "%d\n", corridor);
 }
 
 /* The benchmark's own check: A* without corner cutting at c = 0 against
@@ -58,7 +71,7 @@ static void octile_check(entry_bench_t *b, const amr_plan_request_t *req, uint32
     if (err != AMR_OK) {
         host_plan_reason("astar", err, &res, &r0, map_path, msg, sizeof msg);
     }
-    csv_row(b->csv, line, map_name, r0.start, r0.goal, octile, "astar-octile",
+    csv_row(b, line, map_name, r0.start, r0.goal, octile, "astar-octile",
             err == AMR_OK ? "ok" : (err == AMR_ERR_NO_PATH ? "no_path" : "error"), msg, alen,
             (double)NAN, res.ms, "", 0);
 }
@@ -109,7 +122,7 @@ static const char *tally(entry_bench_t *b, unsigned a, amr_err_t err, const host
             s->longer_than_astar++;
         }
         if (b->paths) {
-            write_path_json(b->paths, line, b->algos[a], res->path, res->n);
+            write_path_json(b, line, b->algos[a], res->path, res->n);
         }
         return "ok";
     }
@@ -148,7 +161,7 @@ static void run_entry(entry_bench_t *b, amr_plan_request_t *req, uint32_t line,
             snprintf(msg, sizeof msg, "the %s is within the clearance %.9g m of an obstacle",
                      blocked_s ? "start" : "goal", (double)b->clearance);
             b->st[a].not_run++;
-            csv_row(b->csv, line, map_name, req->start, req->goal, octile, b->algos[a], "not_run",
+            csv_row(b, line, map_name, req->start, req->goal, octile, b->algos[a], "not_run",
                     msg, (double)NAN, lstar, 0.0, "", 0);
             continue;
         }
@@ -160,7 +173,7 @@ static void run_entry(entry_bench_t *b, amr_plan_request_t *req, uint32_t line,
         }
         const char *status = tally(b, a, err, &res, req, line, map_path, lstar, &astar_len, msg, sizeof msg);
         double l = strcmp(status, "ok") == 0 ? (double)res.length : (double)NAN;
-        csv_row(b->csv, line, map_name, req->start, req->goal, octile, b->algos[a], status, msg, l,
+        csv_row(b, line, map_name, req->start, req->goal, octile, b->algos[a], status, msg, l,
                 lstar, res.ms, res.seed_kind == AMR_SEED_NONE ? "" : host_seed_name(res.seed_kind),
                 res.corridor ? 1 : 0);
     }
@@ -187,41 +200,51 @@ static int entry_bench_open(entry_bench_t *b, size_t n, const char *csv_path,
         return usage_error(msg);
     }
     if (b->csv) {
-        fprintf(b->csv, "line,map,start_x,start_y,goal_x,goal_y,optimal,algorithm,status,reason,"
+        out_printf(b->csv, &b->csv_err, "line,map,start_x,start_y,goal_x,goal_y,optimal,algorithm,status,reason,"
                         "length,lstar,ratio_lstar,ratio_octile,time_ms,seed_search,corridor\n");
     }
     return EXIT_SUCCESS;
 }
 
-/* Closes the outputs (a failed write is exit 1), prints the summary, frees. */
-static int entry_bench_close(entry_bench_t *b, int rc, const char *what, bool octile)
+/* The summary per algorithm on stdout. */
+static void entry_summary(const entry_bench_t *b, const char *what, bool octile, int *err)
 {
-    if (b->csv && fclose(b->csv) != 0 && rc != EXIT_FAILURE) rc = usage_error("--csv: write failed");
-    if (b->paths && fclose(b->paths) != 0 && rc != EXIT_FAILURE) rc = usage_error("--paths: write failed");
-    if (rc == EXIT_SUCCESS) {
-        if (octile) {
-            printf("movingai %s: %u entries, %u agree with the stated optimum (within 1e-4 relative), "
-                   "worst |A* - optimal| %.9g cells\n", what, (unsigned)b->done,
+    if (octile) {
+        out_printf(stdout, err, "movingai %s: %u entries, %u agree with the stated optimum (within "
+                   "1e-4 relative), worst |A* - optimal| %.9g cells\n", what, (unsigned)b->done,
                    (unsigned)b->agree, b->worst);
-        } else {
-            printf("queries %s: %u entries\n", what, (unsigned)b->done);
-        }
-        for (unsigned a = 0; a < b->na; ++a) {
-            entry_stat_t *s = &b->st[a];
-            double med_ms = host_percentile(s->ms, s->n_ms, 0.5);
-            printf("  %s: run %u, solved %u, no path %u, errors %u, not run %u", b->algos[a],
-                   (unsigned)s->run, (unsigned)s->solved, (unsigned)s->no_path,
+    } else {
+        out_printf(stdout, err, "queries %s: %u entries\n", what, (unsigned)b->done);
+    }
+    for (unsigned a = 0; a < b->na; ++a) {
+        const entry_stat_t *s = &b->st[a];
+        double med_ms = host_percentile(s->ms, s->n_ms, 0.5);
+        out_printf(stdout, err, "  %s: run %u, solved %u, no path %u, errors %u, not run %u",
+                   b->algos[a], (unsigned)s->run, (unsigned)s->solved, (unsigned)s->no_path,
                    (unsigned)s->errors, (unsigned)s->not_run);
-            if (s->n_ratio > 0) {
-                printf("; L/L* median %.6f, p95 %.6f, worst %.6f", host_percentile(s->ratio, s->n_ratio, 0.5),
-                       host_percentile(s->ratio, s->n_ratio, 0.95), host_percentile(s->ratio, s->n_ratio, 1.0));
-            }
-            printf("; longer than A* %u; median %.3f ms\n", (unsigned)s->longer_than_astar, med_ms);
+        if (s->n_ratio > 0) {
+            out_printf(stdout, err, "; L/L* median %.6f, p95 %.6f, worst %.6f",
+                       host_percentile(s->ratio, s->n_ratio, 0.5),
+                       host_percentile(s->ratio, s->n_ratio, 0.95),
+                       host_percentile(s->ratio, s->n_ratio, 1.0));
         }
-        if (fflush(stdout) != 0 || ferror(stdout)) {
-            rc = EXIT_FAILURE;
-            fprintf(stderr, "amr_sim: stdout: write failed\n");
-        } else if (octile && b->agree != b->done) {
+        out_printf(stdout, err, "; longer than A* %u; median %.3f ms\n",
+                   (unsigned)s->longer_than_astar, med_ms);
+    }
+}
+
+/* Closes the outputs (a failed write is exit 1), prints the summary, frees. */
+static int entry_bench_close(entry_bench_t *b, int rc, const char *what, bool octile,
+                             const char *csv_path, const char *paths_path)
+{
+    rc = b->refused ? EXIT_FAILURE : rc;
+    rc = out_close(b->csv, "--csv", csv_path, b->csv_err, rc);
+    rc = out_close(b->paths, "--paths", paths_path, b->paths_err, rc);
+    if (rc == EXIT_SUCCESS) {
+        int err = 0;
+        entry_summary(b, what, octile, &err);
+        rc = out_close(stdout, NULL, NULL, err, rc);
+        if (rc == EXIT_SUCCESS && octile && b->agree != b->done) {
             rc = EXIT_NOPATH;
         }
     }
@@ -294,7 +317,7 @@ int bench_movingai(const char *scen_path, uint32_t limit, const char *csv_path,
     }
     amr_host_map_free(&hm);
     free(e);
-    return entry_bench_close(b, rc, scen_path, true);
+    return entry_bench_close(b, rc, scen_path, true, csv_path, paths_path);
 }
 
 /* --queries FILE on --map MAP: one query a line, "sx,sy,gx,gy" in metres
@@ -363,6 +386,6 @@ int bench_queries(const char *map_path, const char *q_path, uint32_t limit,
     }
     fclose(qf);
     amr_host_map_free(&hm);
-    return entry_bench_close(b, rc, q_path, false);
+    return entry_bench_close(b, rc, q_path, false, csv_path, paths_path);
 }
 

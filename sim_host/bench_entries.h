@@ -32,6 +32,8 @@ typedef struct {
     float clearance;
     host_memory_t memory;
     FILE *csv, *paths;
+    int csv_err, paths_err;        /* errno of the first failed write (output.h) */
+    bool refused;                  /* a path json_print refused: exit 1 */
     entry_stat_t st[BENCH_MAX_ALGOS];
     uint32_t done, agree;          /* entries; A* agreeing with the stated octile optimum */
     double worst;                  /* the largest |A* - octile| */

@@ -69,8 +69,12 @@ void lcm_out_send(void *user, const char *channel, const uint8_t *data, uint32_t
         ev.channel = (char *)channel;
         ev.datalen = (int32_t)len;
         ev.data = (void *)data;
-        if (lcm_eventlog_write_event(out->log, &ev) != 0) {
+        /* after the first lost event the log stops: what it holds stays a
+         * readable prefix, and the run ends with exit 1 (lcm_out_close) */
+        errno = 0;
+        if (out->log_err != 0 || lcm_eventlog_write_event(out->log, &ev) != 0) {
             out->errors++;
+            out->log_err = out->log_err != 0 ? out->log_err : errno != 0 ? errno : EIO;
         }
     }
     out->events++;
@@ -79,6 +83,14 @@ void lcm_out_send(void *user, const char *channel, const uint8_t *data, uint32_t
 bool lcm_out_close(lcm_out_t *out)
 {
     if (out->log != NULL) {
+        /* lcm_eventlog_destroy flushes and closes but returns nothing: the
+         * last buffered events are flushed and checked here (a failed flush
+         * drops the buffer, so ferror is the only trace of an earlier one) */
+        FILE *f = ((lcm_eventlog_t *)out->log)->f;
+        errno = 0;
+        if ((fflush(f) != 0 || ferror(f)) && out->log_err == 0) {
+            out->log_err = errno != 0 ? errno : EIO;
+        }
         lcm_eventlog_destroy(out->log);
         out->log = NULL;
     }
@@ -86,5 +98,5 @@ bool lcm_out_close(lcm_out_t *out)
         lcm_destroy(out->lcm);
         out->lcm = NULL;
     }
-    return out->errors == 0;
+    return out->log_err == 0;
 }

@@ -19,7 +19,8 @@ typedef struct {
     void *log;            /* lcm_eventlog_t *, NULL without --log */
     hal_ctx_t *hal;       /* for the simulated timestamps */
     uint64_t events;
-    uint64_t errors;
+    uint64_t errors;      /* events not published or not logged */
+    int log_err;          /* errno of the first event the log lost; 0 while it is whole */
 } lcm_out_t;
 
 /* Opens the URL (NULL or "" for none) and the log file (NULL for none).
@@ -30,7 +31,9 @@ bool lcm_out_open(lcm_out_t *out, hal_ctx_t *hal, const char *url, const char *l
 /* The hal_host telemetry callback (user = the lcm_out_t). */
 void lcm_out_send(void *user, const char *channel, const uint8_t *data, uint32_t len);
 
-/* Flushes and closes; returns false when an event could not be written. */
+/* Flushes and closes; returns false when the log lost an event or its
+ * last flush failed (log_err says why). An event not published live is
+ * counted in errors only: the live URL is best effort. */
 bool lcm_out_close(lcm_out_t *out);
 
 #endif

@@ -1,13 +1,14 @@
 /* amr_sim: the host simulator's command line (DESIGN.md section 3).
  *   amr_sim plan|run|bench|demo [options]   (amr_sim <command> --help)
  * Exit status: 0 done, 2 no path (or a robot did not arrive), 1 bad input
- * or usage. */
+ * or usage, or output lost (a failed write to stdout or an output file). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bench.h"
 #include "errors.h"
+#include "output.h"
 #include "plan.h"
 #include "run.h"
 
@@ -26,7 +27,7 @@ static const command_t k_commands[] = {
 };
 #define N_COMMANDS (sizeof k_commands / sizeof k_commands[0])
 
-int main(int argc, char **argv)
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         return usage_error("missing command: usage: amr_sim plan|run|bench|demo [options] (see --help)");
@@ -49,3 +50,7 @@ int main(int argc, char **argv)
     snprintf(msg, sizeof msg, "unknown command '%s' (plan, run, bench, demo; see --help)", cmd);
     return usage_error(msg);
 }
+
+/* Every command's output is checked at the end: stdout flushed and closed,
+ * exit 1 with one line when anything written to it was lost (DESIGN.md 3). */
+int main(int argc, char **argv) { return out_finish_stdout(dispatch(argc, argv)); }

@@ -144,9 +144,9 @@ int cmd_plan(int argc, char **argv)
         amr_host_map_free(&hm);
         return rc;
     }
-    if (!json_print(stdout, plan_json(&o, &res, o.history))) {
+    if (json_print_stdout(plan_json(&o, &res, o.history)) != EXIT_SUCCESS) {
         amr_host_map_free(&hm);
-        return usage_error("stdout: write failed");
+        return EXIT_FAILURE; /* its line is out */
     }
     if (!res.success) {
         host_plan_reason(o.algo, err, &res, &o.req, o.map, msg, sizeof msg);

@@ -239,14 +239,17 @@ int cmd_run(int argc, char **argv)
             jset(j, "wall_ms", jreal(w.wall_ms));
         }
         rc = sim_world_success(&w) ? EXIT_SUCCESS : EXIT_NOPATH;
-        if (!json_print(stdout, j)) {
-            rc = usage_error("stdout: write failed");
+        if (json_print_stdout(j) != EXIT_SUCCESS) {
+            rc = EXIT_FAILURE; /* its line is out */
         }
     }
     bool log_ok = lcm_out_close(&w.out);
     amr_host_map_free(&w.hm);
-    if (!log_ok && o.log != NULL && rc != EXIT_FAILURE) {
-        return usage_error("--log: some telemetry events could not be written");
+    if (!log_ok && rc != EXIT_FAILURE) {
+        char msg[MSG_LEN];
+        snprintf(msg, sizeof msg, "--log: write to '%s' failed: %s (the log is incomplete)", o.log,
+                 strerror(w.out.log_err));
+        return usage_error(msg);
     }
     return rc;
 }

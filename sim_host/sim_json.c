@@ -17,7 +17,8 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "max_cross_track", jreal((double)d->max_ct));
     jset(o, "max_tracking_error", jreal((double)d->max_te));
     jset(o, "duration_s", jreal((double)((float)r->hal.ticks * r->hal.ts)));
-    jset(o, "arrival_s", jreal((double)r->arrival_s));
+    /* null: the robot has not arrived (no time to give) */
+    jset(o, "arrival_s", r->arrival_s >= 0.0f ? jreal((double)r->arrival_s) : json_null());
     jset(o, "peak_wheel_torque", jpair((double)d->peak_tl, (double)d->peak_tr));
     jset(o, "peak_wheel_speed", jreal((double)d->peak_ws));
     jset(o, "driven_collision_free", json_boolean(r->collision_free));
@@ -117,7 +118,8 @@ json_t *sim_world_json(const sim_world_t *w, const amr_objective_t *cost)
     jset(o, "scenario", jstr(w->name));
     jset(o, "map", jstr(w->map_name));
     jset(o, "clearance", jreal((double)w->clearance));
-    jset(o, "min_separation", jreal(isfinite(w->min_sep) ? (double)w->min_sep : -1.0));
+    /* null: no two robots were ever measured (a robot alone; INFINITY) */
+    jset(o, "min_separation", w->min_sep < INFINITY ? jreal((double)w->min_sep) : json_null());
     jset(o, "required_separation", jreal((double)(2.0f * w->clearance)));
     jset(o, "obstacle_collision_free", json_boolean(obstacle_free));
     jset(o, "events", json_integer(w->n_events));

@@ -11,6 +11,7 @@
 #include "amr/config.h"
 #include "amr_check.h"
 #include "json_out.h"
+#include "output.h"
 
 #define TMP AMR_TEST_TMP
 static char g_out[1 << 16];
@@ -305,23 +306,21 @@ START_TEST(plan_and_run_with_cost)
 }
 END_TEST
 
-/* The JSON writer against RFC 8259 spelled out by hand: quotes, backslashes
- * and control characters escaped, bytes that are not UTF-8 replaced, no inf
- * or NaN, floats as "%.9g"; and it parses back to the same strings. */
-START_TEST(json_escapes_control_characters_and_non_finite)
+/* The JSON writer against RFC 8259 spelled out by hand: quotes,
+ * backslashes and control characters escaped, floats as "%.9g"; and it
+ * parses back to the same strings. */
+START_TEST(json_escapes_quotes_backslashes_and_control_characters)
 {
     const char *name = "case \"a\" \\ tab\t nl\n bell\x07 caf\xc3\xa9";
     json_t *o = json_object();
     jset(o, "name", jstr(name));
-    jset(o, "bad", jstr("ab\xff" "cd\xc3"));
-    jset(o, "inf", jreal((double)INFINITY));
-    jset(o, "nan", jreal((double)NAN));
     jset(o, "x", jreal((double)0.15f));
     jset(o, "p", jpoints((const float[]){1.0f, -2.5f}, 1));
+    char msg[256];
+    ck_assert(!json_refused(o, msg, sizeof msg));
     char *s = json_dumps(o, JSON_REAL_PRECISION(9) | JSON_PRESERVE_ORDER);
     ck_assert_ptr_nonnull(s);
     ck_assert_str_eq(s, "{\"name\": \"case \\\"a\\\" \\\\ tab\\t nl\\n bell\\u0007 caf\xc3\xa9\", "
-                        "\"bad\": \"ab\xef\xbf\xbd" "cd\xef\xbf\xbd\", \"inf\": null, \"nan\": null, "
                         "\"x\": 0.150000006, \"p\": [[1.0, -2.5]]}");
     json_error_t err;
     json_t *back = json_loads(s, 0, &err);
@@ -329,13 +328,88 @@ START_TEST(json_escapes_control_characters_and_non_finite)
     ck_assert_str_eq(json_string_value(json_object_get(back, "name")), name);
     json_decref(back);
     free(s);
+    json_decref(o);
+}
+END_TEST
+
+/* What JSON cannot hold is refused by name, never printed as null or as
+ * U+FFFD (DESIGN.md 3): a non-finite number at the top, inside a robot,
+ * inside the waypoints; a string that is not UTF-8. json_print writes
+ * nothing of such an object and says exit 1. Built directly, since the
+ * loaders refuse the inputs that could lead here. */
+START_TEST(json_refuses_non_finite_and_non_utf8_naming_the_field)
+{
+    char msg[256];
+    json_t *o = json_object();
+    jset(o, "success", json_true());
+    jset(o, "length", jreal((double)INFINITY));
+    ck_assert(json_refused(o, msg, sizeof msg));
+    ck_assert_str_eq(msg, "internal: non-finite length");
+    FILE *f = tmpfile();
+    int werr = 0;
+    ck_assert_int_eq(json_print(f, &werr, o), 1); /* and drops o */
+    ck_assert_int_eq((int)ftell(f), 0);           /* nothing printed */
+    fclose(f);
+
+    o = json_object();
+    json_t *robots = json_array(), *r = json_object();
+    jset(r, "id", json_integer(0));
+    jset(r, "final_error", jreal((double)NAN));
+    json_array_append_new(robots, json_object());
+    json_array_append_new(robots, r);
+    jset(o, "robots", robots);
+    ck_assert(json_refused(o, msg, sizeof msg));
+    ck_assert_str_eq(msg, "internal: non-finite robots[1].final_error");
+    json_decref(o);
+
+    o = json_object();
+    jset(o, "waypoints", jpoints((const float[]){1.0f, 2.0f, -INFINITY, 3.0f}, 2));
+    ck_assert(json_refused(o, msg, sizeof msg));
+    ck_assert_str_eq(msg, "internal: non-finite waypoints[1][0]");
+    json_decref(o);
+
+    o = json_object();
+    jset(o, "scenario", jstr("ok"));
+    jset(o, "map", jstr("maps/ab\xff" "cd\xc3.yaml"));
+    ck_assert(json_refused(o, msg, sizeof msg));
+    ck_assert_str_eq(msg, "map: 'maps/ab\\xffcd\\xc3.yaml' is not UTF-8 (JSON strings are Unicode)");
+    json_decref(o);
+}
+END_TEST
+
+/* A failed write is not lost: json_print keeps the errno of /dev/full and
+ * out_close turns it into exit 1; an output that was fine keeps rc. */
+START_TEST(json_print_to_dev_full_is_exit_1)
+{
     FILE *full = fopen("/dev/full", "w");
-    if (full != NULL) {
-        ck_assert(!json_print(full, o)); /* a failed write is reported */
-        fclose(full);
-    } else {
-        json_decref(o);
+    if (full == NULL) {
+        return; /* no /dev/full here */
     }
+    int werr = 0;
+    json_t *o = json_object();
+    jset(o, "x", jreal(1.0));
+    ck_assert_int_eq(json_print(full, &werr, o), 0);
+    ck_assert_int_eq(out_close(full, "--paths", "/dev/full", werr, 2), 1);
+    FILE *f = tmpfile();
+    ck_assert_int_eq(out_close(f, "--paths", "tmp", 0, 2), 2);
+}
+END_TEST
+
+/* RFC 4180 fields: plain text as it is; a comma, quote, CR or LF quoted,
+ * with quotes doubled; the separator after. */
+START_TEST(csv_field_quotes_comma_quote_cr_lf)
+{
+    char buf[256];
+    FILE *f = fmemopen(buf, sizeof buf, "w");
+    ck_assert_ptr_nonnull(f);
+    int err = 0;
+    const char *in[] = {"plain", "a,b", "say \"hi\"", "cr\rlf\n", "", "\""};
+    for (unsigned i = 0; i < sizeof in / sizeof in[0]; ++i) {
+        out_csv_field(f, &err, in[i], i + 1 < sizeof in / sizeof in[0] ? ',' : '\n');
+    }
+    fclose(f);
+    ck_assert_int_eq(err, 0);
+    ck_assert_str_eq(buf, "plain,\"a,b\",\"say \"\"hi\"\"\",\"cr\rlf\n\",,\"\"\"\"\n");
 }
 END_TEST
 
@@ -354,7 +428,10 @@ static Suite *cli_suite(void)
     tcase_add_test(t, help_exit_0);
     tcase_add_test(t, run_fault_options);
     tcase_add_test(t, plan_and_run_with_cost);
-    tcase_add_test(t, json_escapes_control_characters_and_non_finite);
+    tcase_add_test(t, json_escapes_quotes_backslashes_and_control_characters);
+    tcase_add_test(t, json_refuses_non_finite_and_non_utf8_naming_the_field);
+    tcase_add_test(t, json_print_to_dev_full_is_exit_1);
+    tcase_add_test(t, csv_field_quotes_comma_quote_cr_lf);
     suite_add_tcase(s, t);
     return s;
 }
