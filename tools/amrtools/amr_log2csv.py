@@ -35,6 +35,7 @@ import sys
 from typing import Any, Sequence
 
 from amrtools import amrlog
+from amrtools.outputs import print_stdout
 
 PROG = "amr_log2csv"
 COUNT_FIELD = "n_points"
@@ -107,10 +108,13 @@ def export(log: amrlog.AmrLog, out_dir: str, log_time: bool = False) -> list[tup
             print(f"{PROG}: warning: {channel}: {len(recs) - len(same)} message(s) of another "
                   f"type than {cls.__name__} skipped", file=sys.stderr)
         rows = rows_for(same, log_time)
-        with open(path, "w", newline="", encoding="utf-8") as f:
-            w = csv.writer(f, lineterminator="\n")
-            w.writerow(header_for(cls, log_time))
-            w.writerows(rows)
+        try:
+            with open(path, "w", newline="", encoding="utf-8") as f:
+                w = csv.writer(f, lineterminator="\n")
+                w.writerow(header_for(cls, log_time))
+                w.writerows(rows)
+        except OSError as exc:  # a write or the close (disk full, file too large): name the file
+            raise OSError(exc.errno, exc.strerror, path) from None
         written.append((path, len(rows)))
     return written
 
@@ -156,11 +160,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         written = export(log, args.out, args.log_time)
     except OSError as exc:
-        print(f"{PROG}: error: --out: {exc.filename or args.out}: {exc.strerror}", file=sys.stderr)
+        print(f"{PROG}: error: --out: write to {exc.filename or args.out}: {exc.strerror}",
+              file=sys.stderr)
         return 1
-    for path, n in written:
-        print(f"{path}\t{n} rows")
-    return 0
+    return print_stdout(PROG, "\n".join(f"{path}\t{n} rows" for path, n in written))
 
 
 if __name__ == "__main__":

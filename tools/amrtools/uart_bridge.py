@@ -18,7 +18,9 @@ skipped), and
 
 It prints a one-line JSON summary (frames, bytes skipped, checksum errors,
 frames per channel) on stdout. Exit status: 0 done, 1 bad input (cannot
-open a file, bad option), 2 the stream held no frame at all.
+open a file, bad option) or an output that could not be written whole (the
+log or stdout: "uart_bridge: write to PATH: REASON"), 2 the stream held no
+frame at all.
 
 Examples::
 
@@ -38,6 +40,10 @@ import sys
 from collections import Counter
 from dataclasses import dataclass
 from typing import BinaryIO, Callable, Iterator, Sequence
+
+from amrtools.outputs import print_stdout
+
+PROG = "uart_bridge"
 
 SYNC = b"\xa5\x5a"
 VERSION = 1
@@ -132,6 +138,45 @@ class Decoder:
             yield Frame(utime, channel, payload)
 
 
+LOG_MAGIC = 0xEDA1DA01
+
+
+class OutputError(Exception):
+    """A write to an output failed; str(exc) is the message after "uart_bridge: "."""
+
+
+class LogWriter:
+    """An LCM log file in liblcm's eventlog format (per event, big-endian:
+    magic, event number, utime, channel length, data length; then channel
+    and data), written through Python's own file: every failed write, flush
+    or close raises. lcm.EventLog's close reports nothing, so its last
+    buffered events could be lost without a word."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.f = open(path, "wb")
+        self.n = 0
+
+    def _failed(self, exc: OSError) -> OutputError:
+        return OutputError(f"write to {self.path}: {exc.strerror or exc}")
+
+    def write_event(self, utime: int, channel: str, data: bytes) -> None:
+        ch = channel.encode("latin-1")
+        head = struct.pack(">IqqII", LOG_MAGIC, self.n, utime, len(ch), len(data))
+        try:
+            self.f.write(head + ch + data)
+        except OSError as exc:
+            raise self._failed(exc) from None
+        self.n += 1
+
+    def close(self) -> None:
+        """Flushes and closes (again: nothing); OutputError when that fails."""
+        try:
+            self.f.close()
+        except OSError as exc:
+            raise self._failed(exc) from None
+
+
 def set_raw(fd: int, baud: int) -> None:
     """Raw 8N1 at baud, no flow control or line discipline (a serial device)."""
     import termios
@@ -187,20 +232,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     sinks: list[Callable[[Frame], None]] = []
     closers: list[Callable[[], None]] = []
     if args.log or args.lcm_url:
-        try:
-            import lcm  # the official bindings (tools/requirements.txt)
-        except ImportError as exc:
-            print(f"uart_bridge: the lcm Python package is missing ({exc})", file=sys.stderr)
-            return 1
         if args.log:
             try:
-                log = lcm.EventLog(args.log, "w", overwrite=True)
-            except (OSError, IOError) as exc:
-                print(f"uart_bridge: --log: cannot write '{args.log}': {exc}", file=sys.stderr)
+                log = LogWriter(args.log)
+            except OSError as exc:
+                print(f"uart_bridge: --log: cannot write '{args.log}': {exc.strerror or exc}",
+                      file=sys.stderr)
                 return 1
             sinks.append(lambda f: log.write_event(f.utime, f.channel, f.payload))
             closers.append(log.close)
         if args.lcm_url:
+            try:
+                import lcm  # the official bindings (tools/requirements.txt)
+            except ImportError as exc:
+                print(f"uart_bridge: the lcm Python package is missing ({exc})", file=sys.stderr)
+                return 1
             try:
                 lc = lcm.LCM(args.lcm_url)
             except (RuntimeError, OSError) as exc:
@@ -222,12 +268,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
     try:
         summary = bridge(stream, sinks)
+        for close in closers:
+            close()
+    except OutputError as exc:
+        print(f"{PROG}: {exc}", file=sys.stderr)
+        return 1
     finally:
         if stream is not sys.stdin.buffer:
             stream.close()
-        for close in closers:
-            close()
-    print(json.dumps(summary))
+        for close in closers:  # after a failure: closed already, or closing quietly
+            try:
+                close()
+            except OutputError:
+                pass
+    if print_stdout(PROG, json.dumps(summary)) != 0:
+        return 1
     return 0 if summary["frames"] > 0 else 2
 
 
