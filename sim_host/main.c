@@ -2,6 +2,7 @@
  *   amr_sim plan|run|bench|demo [options]   (amr_sim <command> --help)
  * Exit status: 0 done, 2 no path (or a robot did not arrive), 1 bad input
  * or usage, or output lost (a failed write to stdout or an output file). */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -53,4 +54,10 @@ static int dispatch(int argc, char **argv)
 
 /* Every command's output is checked at the end: stdout flushed and closed,
  * exit 1 with one line when anything written to it was lost (DESIGN.md 3). */
-int main(int argc, char **argv) { return out_finish_stdout(dispatch(argc, argv)); }
+int main(int argc, char **argv)
+{
+    /* a reader that went away is a failed write (EPIPE, exit 1 with its
+     * line), not a death by SIGPIPE */
+    signal(SIGPIPE, SIG_IGN);
+    return out_finish_stdout(dispatch(argc, argv));
+}

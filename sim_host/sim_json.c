@@ -17,8 +17,8 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "max_cross_track", jreal((double)d->max_ct));
     jset(o, "max_tracking_error", jreal((double)d->max_te));
     jset(o, "duration_s", jreal((double)((float)r->hal.ticks * r->hal.ts)));
-    /* null: the robot has not arrived (no time to give) */
-    jset(o, "arrival_s", r->arrival_s >= 0.0f ? jreal((double)r->arrival_s) : json_null());
+    /* null: the robot has not arrived (-1, no time to give); NaN is refused */
+    jset(o, "arrival_s", r->arrival_s < 0.0f ? json_null() : jreal((double)r->arrival_s));
     jset(o, "peak_wheel_torque", jpair((double)d->peak_tl, (double)d->peak_tr));
     jset(o, "peak_wheel_speed", jreal((double)d->peak_ws));
     jset(o, "driven_collision_free", json_boolean(r->collision_free));
@@ -118,8 +118,8 @@ json_t *sim_world_json(const sim_world_t *w, const amr_objective_t *cost)
     jset(o, "scenario", jstr(w->name));
     jset(o, "map", jstr(w->map_name));
     jset(o, "clearance", jreal((double)w->clearance));
-    /* null: no two robots were ever measured (a robot alone; INFINITY) */
-    jset(o, "min_separation", w->min_sep < INFINITY ? jreal((double)w->min_sep) : json_null());
+    /* null: no two robots were ever measured (a robot alone: INFINITY) */
+    jset(o, "min_separation", isinf(w->min_sep) ? json_null() : jreal((double)w->min_sep));
     jset(o, "required_separation", jreal((double)(2.0f * w->clearance)));
     jset(o, "obstacle_collision_free", json_boolean(obstacle_free));
     jset(o, "events", json_integer(w->n_events));

@@ -72,6 +72,21 @@ def test_stdout_to_dev_full_is_exit_1(amr_sim, args):
              "amr_sim: write to stdout failed: No space left on device")
 
 
+@pytest.mark.parametrize("cmd", [
+    pytest.param(["plan", *ROUTE], id="amr_sim_plan"),
+    pytest.param(["bench", *ROUTE, "--seeds", "1", "--algos", "astar"], id="amr_sim_bench"),
+])
+def test_stdout_pipe_without_reader_is_exit_1_not_sigpipe(amr_sim, cmd):
+    """The reader is gone before amr_sim writes (read end closed first): EPIPE, one line."""
+    r, w = os.pipe()
+    os.close(r)
+    try:
+        p = subprocess.run([amr_sim, *cmd], stdout=w, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(w)
+    one_line(p, "amr_sim: write to stdout failed: Broken pipe")
+
+
 @needs_dev_full
 def test_stdout_to_dev_full_after_bad_input_stays_one_line(amr_sim):
     """A bad option is its own line; the failed stdout adds none."""
