@@ -19,6 +19,8 @@ amr_err_t amr_tracker_init(amr_tracker_t *tk, const amr_robot_params_t *robot, f
     tk->gain = gain;
     tk->delay = 0u;
     tk->filter = 1.0f;
+    tk->lossy = 0u;
+    tk->losses = 0u;
     amr_tracker_reset(tk);
     return AMR_OK;
 }
@@ -103,6 +105,22 @@ amr_tracker_sent_t amr_tracker_wheels(const amr_tracker_t *tk, float v, float w)
     return u;
 }
 
+/* Did the motors turn at the command that should have acted over the last
+ * period (the one sent d + 1 periods ago; stopped before the reset)? A
+ * disagreement (a lost command the motors held, or the watchdog's stop)
+ * (re-)arms the lossy mode; otherwise it runs down. */
+static void watch_losses(amr_tracker_t *tk, const amr_tracker_sent_t *odo)
+{
+    amr_tracker_sent_t u = sent_ago(tk, tk->delay + 1u);
+    if (fabsf(odo->v_r - u.v_r) > AMR_TRACKER_LOSS_TOL ||
+        fabsf(odo->v_l - u.v_l) > AMR_TRACKER_LOSS_TOL) {
+        tk->lossy = AMR_TRACKER_LOSS_HOLD;
+        tk->losses++;
+    } else if (tk->lossy > 0u) {
+        tk->lossy--;
+    }
+}
+
 amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
                               const amr_tracker_sent_t *odo, amr_pose_t *est, amr_pose_t *pred)
 {
@@ -110,6 +128,9 @@ amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
         !amr_isfinitef(measured->y) || !amr_isfinitef(measured->theta) ||
         (odo != NULL && (!amr_isfinitef(odo->v_r) || !amr_isfinitef(odo->v_l)))) {
         return AMR_ERR_ARG;
+    }
+    if (odo != NULL) {
+        watch_losses(tk, odo);
     }
     const float L = tk->robot.L, ts = tk->ts;
     if (!tk->est_valid || tk->filter >= 1.0f) {
@@ -188,13 +209,38 @@ static void chord_move(const amr_pose_t *p, float tx, float ty, float ttheta, fl
     }
 }
 
+/* The lossy mode's move: the deadbeat (turn, dist) with the heading it
+ * turns to kept within AMR_TRACKER_LOSS_HEADING of the reference's
+ * direction of motion over the period (its chord; its heading when it
+ * waits), and then the distance the chord's projection on that heading.
+ * A command the motors hold for a second period then turns at most that
+ * far off the path, and a target beside or behind the robot (a waiting
+ * reference) is approached along the path, not turned to. In place (a
+ * zero distance: turning on the spot) nothing changes. */
+static void lossy_move(const amr_pose_t *p, const amr_traj_ref_t *now, const amr_traj_ref_t *next,
+                       float ff_dist, float *turn, float *dist)
+{
+    if (*dist == 0.0f) {
+        return;
+    }
+    float href = ff_dist > 1e-4f ? amr_atan2f(next->y - now->y, next->x - now->x) : next->theta;
+    float e = amr_wrap_pi(p->theta + *turn - href);
+    if (fabsf(e) <= AMR_TRACKER_LOSS_HEADING) {
+        return;
+    }
+    float h = amr_wrap_pi(href + (e > 0.0f ? AMR_TRACKER_LOSS_HEADING : -AMR_TRACKER_LOSS_HEADING));
+    *turn = amr_wrap_pi(h - p->theta);
+    *dist = (next->x - p->x) * amr_cosf(h) + (next->y - p->y) * amr_sinf(h);
+}
+
 amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr_traj_ref_t *now,
                             const amr_traj_ref_t *next, amr_wheel_cmd_t *out)
 {
     if (tk == NULL || pose == NULL || now == NULL || next == NULL || out == NULL) {
         return AMR_ERR_ARG;
     }
-    const float ts = tk->ts, g = tk->gain;
+    const float ts = tk->ts;
+    float g = tk->gain;
     /* feed-forward: the reference's own motion over the period (a robot on
      * the deadbeat path drives its chords and turns by its heading change) */
     float ff_turn = amr_wrap_pi(next->theta - now->theta);
@@ -202,6 +248,10 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     float turn, dist;
     /* the deadbeat move from where the robot is */
     chord_move(pose, next->x, next->y, next->theta, &turn, &dist);
+    if (tk->lossy > 0u) {
+        lossy_move(pose, now, next, ff_dist, &turn, &dist);
+        g = g < AMR_TRACKER_LOSS_GAIN ? g : AMR_TRACKER_LOSS_GAIN;
+    }
     float v = (ff_dist + g * (dist - ff_dist)) / ts;
     float w = (ff_turn + g * amr_wrap_pi(turn - ff_turn)) / ts;
     return command(tk, v, w, out);

@@ -20,6 +20,18 @@
 #include "amr/kinematics.h"
 #include "amr/trajectory.h"
 
+/* Lost commands (amr_tracker_predict with odometry): a period whose
+ * encoders disagree with the command that should have acted by more than
+ * AMR_TRACKER_LOSS_TOL m/s on a wheel puts the tracker into its lossy mode
+ * for AMR_TRACKER_LOSS_HOLD periods (re-armed by every further one): the
+ * gain is at most AMR_TRACKER_LOSS_GAIN and the heading the command turns
+ * to stays within AMR_TRACKER_LOSS_HEADING rad of the reference's
+ * direction of motion (amr_tracker_track). */
+#define AMR_TRACKER_LOSS_GAIN 0.3f
+#define AMR_TRACKER_LOSS_HEADING 0.5f
+#define AMR_TRACKER_LOSS_TOL 1e-3f
+#define AMR_TRACKER_LOSS_HOLD 50u
+
 /* A wheel command as the tracker sent it (m/s), for the predictor. */
 typedef struct {
     float v_r, v_l;
@@ -39,6 +51,8 @@ typedef struct {
     uint32_t n_sent;   /* commands recorded since the reset (saturates) */
     uint32_t head;     /* ring index of the newest command */
     amr_tracker_sent_t sent[AMR_TRACKER_MAX_DELAY + 1]; /* newest at head */
+    uint32_t lossy;    /* periods left in the lossy mode (kept by the reset) */
+    uint32_t losses;   /* periods the odometry disagreed with the command */
 } amr_tracker_t;
 
 /* No delay compensation, no filter (delay 0, filter 1). */
