@@ -506,6 +506,66 @@ START_TEST(odometry_prior_analytic)
 }
 END_TEST
 
+/* Lost commands: a robot 5 cm left of a reference moving along +x by
+ * 0.06 m per period. While the encoders agree with the commands, gain 1 is
+ * the deadbeat move (turn -0.695 rad to the chord, land on next). One
+ * period whose encoders disagree with the last command (it was lost: the
+ * wheels stood still) arms the lossy mode: the heading the move turns to
+ * is bounded to -0.5 rad from the reference's direction and the gain to
+ * 0.3, so w = 0.3 (-0.5) / Ts and v = (0.06 + 0.3 (p - 0.06)) / Ts with
+ * p = 0.06 cos 0.5 + 0.05 sin 0.5 the chord's projection on that heading;
+ * a turn in place keeps its target (only the gain); after
+ * AMR_TRACKER_LOSS_HOLD agreeing periods the deadbeat move is back. */
+START_TEST(lost_command_bounds_heading_and_gain_analytic)
+{
+    const double ts = 0.2, L = 0.25;
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 0u, 1.0f);
+    amr_pose_t z = {0.0f, 0.05f, 0.0f}, pred;
+    amr_traj_ref_t now = {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+    amr_traj_ref_t next = {0.06f, 0.0f, 0.0f, 0.3f, 0.0f, 0.06f, false};
+    amr_tracker_sent_t still = {0.0f, 0.0f};
+    amr_wheel_cmd_t c;
+    /* after the reset the stopped wheels agree with "nothing sent" */
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &still, NULL, &pred), AMR_OK);
+    ck_assert_uint_eq(tk.lossy, 0u);
+    ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
+    amr_pose_t p = z;
+    amr_plant_step(&p, c.v_r, c.v_l, (float)L, (float)ts);
+    ck_assert_msg(fabs(p.x - 0.06) < 1e-5 && fabs(p.y) < 1e-5, "deadbeat: (%.6f, %.6f)",
+                  (double)p.x, (double)p.y);
+    /* the command was lost: the encoders saw the wheels stand still */
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &still, NULL, &pred), AMR_OK);
+    ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD);
+    ck_assert_uint_eq(tk.losses, 1u);
+    ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
+    double v = 0.5 * ((double)c.v_r + (double)c.v_l), w = ((double)c.v_r - (double)c.v_l) / L;
+    double proj = 0.06 * cos(0.5) + 0.05 * sin(0.5);
+    ck_assert_msg(fabs(w - 0.3 * -0.5 / ts) < 1e-5, "lossy w %.7f", w);
+    ck_assert_msg(fabs(v - (0.06 + 0.3 * (proj - 0.06)) / ts) < 1e-5, "lossy v %.7f", v);
+    /* in place: the turn to the target heading, at the lossy gain */
+    amr_traj_ref_t here = {0.0f, 0.05f, 1.0f, 0.0f, 0.0f, 0.0f, false};
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &still, NULL, &pred), AMR_OK);
+    ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD); /* re-armed */
+    ck_assert_int_eq(amr_tracker_track(&tk, &pred, &here, &here, &c), AMR_OK);
+    w = ((double)c.v_r - (double)c.v_l) / L;
+    ck_assert_msg(fabs(w - 0.3 * 1.0 / ts) < 1e-4 && fabs((double)c.v_r + (double)c.v_l) < 1e-6,
+                  "in place: w %.7f", w);
+    /* the encoders agree again (they report what was sent) */
+    for (uint32_t k = 1; k <= AMR_TRACKER_LOSS_HOLD; ++k) {
+        amr_tracker_sent_t odo = {c.v_r, c.v_l};
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, &odo, NULL, &pred), AMR_OK);
+        ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD - k);
+        ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
+    }
+    p = z;
+    amr_plant_step(&p, c.v_r, c.v_l, (float)L, (float)ts);
+    ck_assert_msg(fabs(p.x - 0.06) < 1e-5 && fabs(p.y) < 1e-5, "deadbeat again: (%.6f, %.6f)",
+                  (double)p.x, (double)p.y);
+    ck_assert_uint_eq(tk.losses, 2u);
+}
+END_TEST
+
 /* The whole mission on the host port: a wall between start and goal. */
 START_TEST(mission_arrives_on_host_plant)
 {
@@ -583,6 +643,7 @@ static Suite *control_suite(void)
     tcase_add_test(u, filter_attenuates_alternating_noise);
     tcase_add_test(u, predictor_edge_cases);
     tcase_add_test(u, odometry_prior_analytic);
+    tcase_add_test(u, lost_command_bounds_heading_and_gain_analytic);
     tcase_add_test(u, mission_arrives_on_host_plant);
     tcase_add_test(u, mission_unreachable_goal_faults);
     suite_add_tcase(s, u);

@@ -1,6 +1,6 @@
 """Robustness of `amr_sim run` under plant faults (docs/reports/robustness.md).
 
-For each fault (none, slip 0.1, noise 0.01 and 0.02 m, drop 0.2, delay 1,
+At the default settings (no --tracker-gain: gain 1, deadbeat), for each fault (none, slip 0.1, noise 0.01 and 0.02 m, drop 0.2, delay 1,
 2 and 5, saturate 0.35 m/s), then for ablations (the delay not compensated,
 the noise not filtered) and combinations of faults, Case A is driven with
 --fault-seed 1..N (the planner seed stays 1, so every run drives the same
@@ -12,7 +12,8 @@ counts as arrived when the true final error is within --tolerance (0.10 m).
 Collisions are checked twice: the simulator's own `driven_collision_free`,
 and independently the true driven path (AMR0/TRUTH, read from the run's LCM
 log with the lcm bindings via amrlog) checked with refpath.check_path at
-the clearance. Writes a Markdown table.
+the clearance. The faults alone and the pairs with a lost command are then
+driven again at --tracker-gain 0.5 (extra rows). Writes Markdown tables.
 
 Run: make robustness (or .venv/bin/python -m amrtools.robustness, or amr-robustness)
 """
@@ -53,12 +54,27 @@ MORE: list[Case] = [
     ("drop 0.2 + delay 1", ["drop=0.2", "delay=1"], []),
     ("drop 0.2 + noise 0.01 m", ["drop=0.2", "noise=0.01"], []),
     ("drop 0.2 + noise 0.01 m, no odometry", ["drop=0.2", "noise=0.01"], ["--odometry", "off"]),
+    ("drop 0.2 + delay 2", ["drop=0.2", "delay=2"], []),
+    ("drop 0.2 + delay 5", ["drop=0.2", "delay=5"], []),
     ("saturate 0.35 + delay 2", ["saturate=0.35", "delay=2"], []),
     ("saturate 0.35 + delay 2, limit not told", ["saturate=0.35", "delay=2"],
      ["--motor-limit", "1"]),
     ("saturate 0.35 + noise 0.01 m", ["saturate=0.35", "noise=0.01"], []),
 ]
-# Why a row of MORE does not arrive cleanly (docs/reports/robustness.md).
+# Extra rows: the faults alone and the pairs with a lost command at another
+# tracker gain than the default.
+OTHER_GAINS = [0.5]
+DROP_PAIRS = ["drop 0.2 + delay 1", "drop 0.2 + noise 0.01 m", "drop 0.2 + delay 2",
+              "drop 0.2 + delay 5"]
+
+
+def at_gain(g: float) -> list[Case]:
+    pairs = [c for c in MORE if c[0] in DROP_PAIRS]
+    return [(f"{name}, gain {g:g}", specs, [*extra, "--tracker-gain", f"{g:g}"])
+            for name, specs, extra in FAULTS + pairs]
+
+
+# Why a row does not arrive cleanly (docs/reports/robustness.md).
 WHY: dict[str, str] = {
     "delay 1, not compensated": "the deadbeat loop e' = e - g e_prev under one period of delay "
     "oscillates; the robot drifts, replans and faults after 10 replans (expected: this row is "
@@ -67,31 +83,28 @@ WHY: dict[str, str] = {
     "noise 0.01 m, not filtered": "the tracker chases the raw noise; where the reference "
     "waits for the robot (hold) the chord to it is a few cm long and its direction is mostly "
     "noise, so the robot turns towards noise and leaves the path",
-    "drop 0.2 + delay 1": "the predictor integrates the command in flight as sent (whether "
-    "it will arrive is not known when the next one is computed); a lost one is not driven, "
-    "the motors repeat the previous one (two lost in a row: they stop), so the prediction is "
-    "wrong by the difference for one period and the correction comes a period later than "
-    "without delay. The odometry cannot help here: with filter weight 1 the estimate is the "
-    "measurement itself. Seed 7: at the 0.6 rad corner near (2.25, 5.38), lost commands "
-    "repeat turns of 2 rad/s, the chord tracker (which corrects position, not heading) "
-    "swings the robot 0.6 rad past the path heading, and the true path breaks the "
-    "clearance by 13.6 mm (`refpath.check_path`); the same run without delay does not",
-    "drop 0.2 + noise 0.01 m": "the filter's prior is now what the encoders measured, so a "
-    "lost command no longer pulls the estimate ahead of the robot (the row without odometry "
-    "below: 2 runs); what is left is the lost command itself: the motors repeat the previous "
-    "command for a period, under pose noise the correction is spread over several periods "
-    "by the filter (weight 0.39) and gain 0.5. Seed 18 breaks the clearance by 1.3 mm",
+    "drop 0.2 + delay 5": "a lost command is only seen when it should have acted, d = 5 "
+    "periods after it was sent, and the 5 commands then in flight were computed for the pose "
+    "it would have reached: a command lost where the reference's turn rate jumps (the ends of "
+    "a fillet: up to 2.2 rad/s, 0.43 rad per period; the motors hold the previous one) leaves "
+    "a heading error that the robot drives for d periods before the first correction can act, "
+    "about d v Ts sin(0.43) = 0.17 m at 0.4 m/s. The lossy mode (gain 0.3, heading bound) "
+    "keeps the corrections from cascading, but not that first error; the runs that collide "
+    "do so at the 0.6 rad corner near (2.25, 5.4), next to a wall, by up to 20 mm "
+    "(`refpath.check_path`, seeds 7, 8, 11, 19)",
+    "drop 0.2 + delay 2, gain 0.5": "as drop 0.2 + delay 5 with two periods in flight; at "
+    "the default gain the lossy mode (gain 0.3 and the heading bound) arrives clean",
+    "drop 0.2 + delay 5, gain 0.5": "see drop 0.2 + delay 5",
     "drop 0.2 + noise 0.01 m, no odometry": "the filter's prior assumes the command was "
     "driven; after a lost command the estimate runs ahead of the robot and the filter "
     "(weight 0.39) takes several periods to pull it back (expected: the row odometry fixes)",
     "saturate 0.35 + delay 2, limit not told": "the motors deliver less than commanded "
     "(0.35 of the trajectory's 0.6 m/s wheel speed) and, in turns, a different curvature; "
     "the predictor integrates the commanded speeds over the two periods in flight and is "
-    "wrong by up to 0.1 m (expected: this row is the problem the known limit solves)",
+    "wrong by up to 0.1 m. The encoders show the clipping, so the tracker runs in its lossy "
+    "mode and the robot arrives, but its driven path breaks the clearance (expected: this row "
+    "is the problem the known limit solves)",
 }
-# Tracker gain under faults: half the pose error per period (see run --help).
-TRACKER_GAIN = 0.5
-
 CASE_A = ["--map", "maps/case_a.yaml", "--start", "0.75,7.5", "--goal", "4.7,3.0"]
 CLEARANCE = 0.15
 
@@ -113,8 +126,7 @@ class Row:
 
 def run_one(amr_sim: str, specs: Sequence[str], extra: Sequence[str], seed: int, log: str) -> dict:
     """One `amr_sim run` on Case A; returns its JSON summary."""
-    args = [*CASE_A, "--lcm-url", "none", "--log", log, "--fault-seed", str(seed),
-            "--tracker-gain", str(TRACKER_GAIN), *extra]
+    args = [*CASE_A, "--lcm-url", "none", "--log", log, "--fault-seed", str(seed), *extra]
     for s in specs:
         args += ["--fault", s]
     return sim.run(amr_sim, "run", args, cwd=ROOT).check((0, 2)).json()
@@ -226,9 +238,36 @@ DESIGN = """\
   `tests/test_faults.c`: deadbeat under saturation 0.35 + delay 2 arrives
   like the fault-free plant with the same limit, 2 periods later). The
   default limits (0.6 m/s wheels of 1 m/s motors) are unchanged.
-- **Slip, drop**: not modelled by the firmware beyond the odometry; the
-  feedback (gain 0.5), the hold of the reference and the motor-side
-  watchdog absorb them.
+- **Lost commands** (`--fault drop=P`: the motors hold the previous
+  command for a period, two lost in a row and the watchdog stops them). At
+  gain 1 the deadbeat correction of a position error is an impulse: turn to
+  the chord, then back. When the turn back is lost the motors repeat the
+  turn and the heading error doubles (a lateral error e at chord c: e / c,
+  then 2 e / c), the next correction is larger still, and a correction
+  towards a waiting reference beside the robot turned it round; under a
+  delay the robot drives that error for d periods before the correction can
+  act. That is why drop 0.2 collided at gain 1 (with delay 1, 2 or 5 or
+  noise 0.01 m: 3, 3, 8 and 4 of 20 runs before this change). The tracker
+  now compares, every period, the wheel speeds the encoders measured with
+  the command that should have acted (the one sent d + 1 periods ago); a
+  disagreement of more than 1 mm/s on a wheel (a lost command, the
+  watchdog, or clipping by motors whose limit it was not told) puts it into
+  its lossy mode for 50 periods (10 s, re-armed by every further one): the
+  gain is at most 0.3 and the heading the command turns to stays within
+  0.5 rad of the reference's direction of motion, the distance then being
+  the chord's projection on that heading (`lost_command_bounds_heading_and_gain_analytic`
+  in `tests/test_control.c`). Without losses nothing changes (gain 1,
+  deadbeat: the no-fault, delay, noise and saturation rows are the same bit
+  for bit). The loss gain and bound were chosen by measurement (Case A, 20
+  seeds, at gain 0.3 / 0.5 with bound 0.3 / 0.5 / none): 0.3 / 0.5 was the
+  only one with no collision in drop, drop + delay 1 and 2, drop + noise.
+  Drop + delay 5 keeps a few (see above): the first error of a lost command
+  is not seen for d periods. `--odometry off` switches the watch off too.
+  An uncompensated delay also shows up as disagreement, which is why the
+  "not compensated" rows now arrive (gain 0.3 is stable under one period
+  of delay), with drift replans on the way.
+- **Slip**: not modelled by the firmware (the encoders cannot see it); the
+  feedback, the hold of the reference and the replan absorb it.
 - **A replan that starts inside the clearance** is still refused (the mission
   faults). Backing out first is what a robotics engineer would expect from a
   robot that only grazed the clearance zone, but with the compensation no run
@@ -240,7 +279,7 @@ DESIGN = """\
 
 
 def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: float,
-             command: str) -> str:
+             command: str, gains: Sequence[Row] = ()) -> str:
     out = [
         "# Robustness under plant faults",
         "",
@@ -252,7 +291,9 @@ def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: fl
         "",
         f"Case A (`maps/case_a.yaml`, (0.75, 7.5) to (4.7, 3.0), clearance {CLEARANCE} m), "
         f"default planner with planner seed 1 (fixed), `--fault-seed 1..{seeds}`, "
-        f"`--tracker-gain {TRACKER_GAIN}` (the default 1 is deadbeat, exact without noise). "
+        "the default settings (tracker gain 1, deadbeat: exact without noise; lost commands "
+        "seen through the odometry switch the tracker to its lossy mode, see below; other "
+        "gains are extra rows at the end). "
         f"Arrived: the mission reached ARRIVED and the true final error is at most "
         f"{tolerance:.2f} m. Collisions: runs whose true driven path breaks the clearance, "
         "by `driven_collision_free` (sim) / by `refpath.check_path` on the AMR0/TRUTH "
@@ -269,7 +310,13 @@ def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: fl
         "",
         *table(more),
     ]
-    bad = [r for r in list(rows) + list(more) if not clean(r)]
+    if gains:
+        out += ["", "## At another tracker gain (extra rows)", "",
+                "The faults alone and the pairs with a lost command at `--tracker-gain "
+                + ", ".join(f"{g:g}" for g in OTHER_GAINS) + "` (the gain this report "
+                "was measured at before; once a lost command is seen, the lossy mode lowers "
+                "it to 0.3 there too).", "", *table(gains)]
+    bad = [r for r in list(rows) + list(more) + list(gains) if not clean(r)]
     if bad:
         out += ["", "### Why these rows do not arrive cleanly", ""]
         for r in bad:
@@ -297,13 +344,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         amr_sim = sim.require(sim.locate(a.amr_sim))
         rows = evaluate(amr_sim, a.seeds, a.tolerance, FAULTS)
         more = evaluate(amr_sim, a.seeds, a.tolerance, MORE)
+        gains = evaluate(amr_sim, a.seeds, a.tolerance,
+                         [c for g in OTHER_GAINS for c in at_gain(g)])
     except sim.SimError as e:
         print(f"robustness: {e}", file=sys.stderr)
         return 1
     cmd = ("make robustness" if a.seeds == 20 else
            ".venv/bin/python -m amrtools.robustness"
            f" --seeds {a.seeds}")
-    text = markdown(rows, more, a.seeds, a.tolerance, cmd)
+    text = markdown(rows, more, a.seeds, a.tolerance, cmd, gains)
     write_output(a.out, text)
     return 0
 

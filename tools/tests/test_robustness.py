@@ -8,13 +8,13 @@ from amrtools import robustness
 
 def test_every_row_that_fails_is_explained_or_flagged() -> None:
     ok = robustness.Row(fault="none", runs=2, arrived=2)
-    bad = robustness.Row(fault="drop 0.2 + delay 1", runs=2, arrived=2, collisions_sim=1,
+    bad = robustness.Row(fault="drop 0.2 + delay 5", runs=2, arrived=2, collisions_sim=1,
                          collisions_ref=1)
     new = robustness.Row(fault="something new", runs=2, arrived=1,
                          failures=["seed 2: fault, final error 1.000 m"])
     text = robustness.markdown([ok], [bad, new], 2, 0.1, "cmd")
     assert "| none | 2 | 2 |" in text
-    assert robustness.WHY["drop 0.2 + delay 1"] in text
+    assert robustness.WHY["drop 0.2 + delay 5"] in text
     # a failing row nobody explained is called a regression, never hidden
     assert "**something new** (1/2 arrived, 0 colliding): not explained: a regression" in text
     assert "seed 2: fault" in text
@@ -39,10 +39,23 @@ def test_each_fault_alone_arrives_clear_one_seed(amr_sim: str, case: robustness.
     assert (r.arrived, r.collisions_sim, r.collisions_ref) == (1, 0, 0), r
 
 
-def test_uncompensated_delay_is_the_failure_it_was(amr_sim: str) -> None:
+def test_uncompensated_delay_drifts_and_replans(amr_sim: str) -> None:
+    # the odometry shows the untold delay as lost commands (the lossy mode's
+    # gain 0.3 is stable under it), but the robot still drifts off and replans,
+    # which the compensated delay never does
     case = next(c for c in robustness.MORE if c[0] == "delay 1, not compensated")
     r = robustness.evaluate(amr_sim, 1, 0.10, [case])[0]
-    assert r.arrived == 0 and r.actuation_delay == 0
+    assert r.replans > 0 and r.actuation_delay == 0
+    comp = next(c for c in robustness.FAULTS if c[0] == "delay 1")
+    r = robustness.evaluate(amr_sim, 1, 0.10, [comp])[0]
+    assert (r.replans, r.actuation_delay, r.max_cross_track < 1e-4) == (0, 1, True), r
+
+
+def test_other_gain_rows_name_the_gain() -> None:
+    rows = robustness.at_gain(0.5)
+    assert all(n.endswith(", gain 0.5") and e[-2:] == ["--tracker-gain", "0.5"]
+               for n, _, e in rows)
+    assert {n for n, _, _ in rows} >= {"drop 0.2, gain 0.5", "drop 0.2 + delay 5, gain 0.5"}
 
 
 def test_known_motor_limit_is_what_fixes_saturation_with_delay(amr_sim: str) -> None:
