@@ -98,8 +98,10 @@ amr_tracker_sent_t amr_tracker_wheels(const amr_tracker_t *tk, float v, float w)
  * deadbeat tracker stays deadbeat under the delay. The odometry corrects
  * the prior for a command that was lost (the motors held the previous one
  * or stopped) or clipped by the motors; the commands still in flight are
- * integrated as sent (whether they will arrive is not known yet). odo is
- * only used with filter < 1 (with filter 1 the estimate is z). Either output
+ * integrated as sent (whether they will arrive is not known yet). odo
+ * drives the prior only with filter < 1 (with filter 1 the estimate is z);
+ * it is always compared with the command that should have acted (the lossy
+ * mode, AMR_TRACKER_LOSS_*; odo NULL: no watch). Either output
  * may be NULL; AMR_ERR_ARG for a non-finite measurement or odometry. */
 amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
                               const amr_tracker_sent_t *odo, amr_pose_t *est, amr_pose_t *pred);
