@@ -18,6 +18,8 @@ add_library(amr_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/sim_host/scenario_load.c
   ${PROJECT_SOURCE_DIR}/firmware/src/map.c
   ${PROJECT_SOURCE_DIR}/firmware/src/err.c
+  ${PROJECT_SOURCE_DIR}/firmware/src/kinematics.c
+  ${PROJECT_SOURCE_DIR}/firmware/src/mathf.c
   ${PROJECT_SOURCE_DIR}/firmware/src/frame.c)
 target_include_directories(amr_fuzz_loaders PUBLIC
   ${PROJECT_SOURCE_DIR}/sim_host ${PROJECT_SOURCE_DIR}/firmware/include
