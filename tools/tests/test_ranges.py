@@ -14,6 +14,7 @@ import os
 import pytest
 
 from amrtools import sim
+from test_malformed import assert_bad
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -24,15 +25,6 @@ PROBLEM = ["--map", CASE_A, "--start", "0.75,7.5", "--goal", "4.7,3.0"]
 
 def run(amr_sim: str, *args: str, timeout: float = 60.0) -> sim.Result:
     return sim.run_command([amr_sim, *args], timeout=timeout)
-
-
-def assert_bad(p, *words: str) -> None:
-    assert p.returncode == 1, f"exit {p.returncode}: {p.stderr!r}"
-    assert p.stdout == ""
-    lines = p.stderr.splitlines()
-    assert len(lines) == 1, p.stderr
-    for w in words:
-        assert w in lines[0], (w, lines[0])
 
 
 def map_yaml(tmp_path, resolution: str, origin: str = "0.0, 0.0") -> str:
