@@ -1,5 +1,5 @@
 """Every loop of amr_sim is bounded by its input, not by a value in it
-(issue 18 item 3): a huge heading, an event rectangle of 1e30 m, a FIFO
+(issue 18 item 3): a huge heading, an event rectangle of 1e7 m, a FIFO
 where a file is expected, a peer that never sends. Each case runs under a
 timeout far below what the unbounded loop took (minutes, hours, forever)."""
 from __future__ import annotations
@@ -58,9 +58,11 @@ def outcome(p: sim.Result) -> tuple:
             [(r["state"], r["final_pose"]) for r in d["robots"]])
 
 
-@pytest.mark.parametrize("rect", ["-1.0e30, -1.0e30, 1.0e30, 1.0e30",
+# the loader's range is |x|, |y| <= 1e7 m (docs/architecture.md; 1e30 is refused,
+# test_ranges.py): 1e7 m at 0.05 m is 2e8 cells a side, a walk of 4e16 cells unclipped
+@pytest.mark.parametrize("rect", ["-1.0e7, -1.0e7, 1.0e7, 1.0e7",
                                   "-1.0e4, -1.0e4, 1.0e4, 1.0e4",
-                                  "-3.0e38, -3.0e38, 3.0e38, 3.0e38"])
+                                  "-1.0e6, -1.0e7, 1.0e7, 1.0e6"])
 def test_event_rect_huge_is_clipped_to_the_map(amr_sim, tmp_path, rect):
     """A rectangle far larger than the map does what the map-sized one
     does (here: every cell occupied at t = 1 s, the mission faults), at
@@ -73,14 +75,14 @@ def test_event_rect_huge_is_clipped_to_the_map(amr_sim, tmp_path, rect):
 
 def test_event_rect_huge_vanish_frees_the_map(amr_sim, tmp_path):
     p = run(amr_sim, "run", "--scenario",
-            event_scenario(tmp_path, "-1.0e30, -1.0e30, 1.0e30, 1.0e30", "vanish"), timeout=20.0)
+            event_scenario(tmp_path, "-1.0e7, -1.0e7, 1.0e7, 1.0e7", "vanish"), timeout=20.0)
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["events_applied"] == 1
 
 
-@pytest.mark.parametrize("rect", ["1.0e29, 1.0e29, 1.0e30, 1.0e30",
-                                  "-1.0e30, -1.0e30, -1.0e29, -1.0e29",
-                                  "-1.0e30, 100.0, 1.0e30, 1.0e30"])
+@pytest.mark.parametrize("rect", ["1.0e6, 1.0e6, 1.0e7, 1.0e7",
+                                  "-1.0e7, -1.0e7, -1.0e6, -1.0e6",
+                                  "-1.0e7, 100.0, 1.0e7, 1.0e7"])
 def test_event_rect_outside_the_map_changes_nothing(amr_sim, tmp_path, rect):
     p = run(amr_sim, "run", "--scenario", event_scenario(tmp_path, rect), timeout=20.0)
     assert p.returncode == 0, p.stderr
