@@ -76,6 +76,7 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->asides = 0;
     m->trajs = 0;
     m->arrived_aside = false;
+    m->rejected_logged = 0;
     m->cfg.peer_guard.ts = m->cfg.limits.ts;
     m->cfg.peer_guard.own_id = cfg->robot_id;
     amr_err_t err = amr_peer_guard_init(&m->peers, &m->cfg.peer_guard);
@@ -636,7 +637,9 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
     if (m->cfg.peer_separation > 0.0f) {
         hal_peer_t reports[HAL_MAX_PEERS]; /* 24 B each */
         uint32_t n = hal_peers_get(m->hal, reports, HAL_MAX_PEERS);
+        uint32_t own = m->peers.own_id, odd = m->peers.inconsistent;
         amr_peer_guard_update(&m->peers, reports, n, m->cfg.plan.map, m->ticks);
+        amr_mission_log_rejected(m, m->peers.own_id - own, m->peers.inconsistent - odd);
         consider_aside(m, &pose);
     }
     switch (m->state) {

@@ -179,3 +179,18 @@ void amr_mission_pub_tick(amr_mission_t *m, const hal_pose_t *pose)
     }
 }
 
+/* One EVENT a period in which the peer guard rejected reports (the log
+ * shows them, not only the summary's count): code how many, detail the
+ * check of the first kind that grew. */
+void amr_mission_log_rejected(amr_mission_t *m, uint32_t own, uint32_t inconsistent)
+{
+    uint32_t k = m->peers.rejected - m->rejected_logged;
+    if (k == 0) {
+        return;
+    }
+    m->rejected_logged = m->peers.rejected;
+    const char *why = own > 0 ? "peer report rejected: this robot's id"
+                      : inconsistent > 0 ? "peer report rejected: replay, jump or clock ahead"
+                                         : "peer report rejected: id, pose, speed or state invalid";
+    amr_mission_pub_event(m, AMR_MSGS_EVENT_T_PEER_REJECTED, (int16_t)(k < 32767u ? k : 32767u), why);
+}

@@ -14,6 +14,10 @@ void amr_mission_pub_event(amr_mission_t *m, int8_t kind, int16_t code, const ch
 void amr_mission_pub_plan(amr_mission_t *m, const amr_plan_request_t *req, bool ok);
 void amr_mission_pub_traj(amr_mission_t *m);
 void amr_mission_pub_tick(amr_mission_t *m, const hal_pose_t *pose);
+/* After the peer guard's update: one PEER_REJECTED EVENT when it rejected
+ * reports this period (own, inconsistent: how many of them claimed this
+ * robot's id, or were replays, jumps or clocks ahead). */
+void amr_mission_log_rejected(amr_mission_t *m, uint32_t own, uint32_t inconsistent);
 
 /* amr_traj_sample of the mission's trajectory, remembering the last one. */
 void amr_mission_sample_ref(amr_mission_t *m, float t, amr_traj_ref_t *ref);

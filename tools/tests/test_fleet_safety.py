@@ -18,6 +18,7 @@ import threading
 
 import pytest
 
+from amrtools import amrlog
 from amrtools.fleet_bench import min_separation, truth_tracks
 from test_fleet import SCN, _msgs
 
@@ -303,6 +304,11 @@ def test_injection_parked_fake_past_utimes_flood(amr_sim: str, tmp_path) -> None
         r = s["robots"][0]
         assert r["driven_collision_free"], r
         assert s["peer_messages_rejected"] > 100, s  # the flood, counted
+        # what the peer guard rejected is in the log too: one EVENT a period, code = how many
+        log = amrlog.load(str(tmp_path / f"p{rid}.lcm"))
+        ev = [e.msg for e in log.channel_records(f"AMR{rid}/EVENT") if e.msg.kind == 4]
+        assert sum(e.code for e in ev) == r["peer_reports_rejected"], (len(ev), r)
+        assert all(e.detail.startswith("peer report rejected: ") for e in ev)
         if not s["success"]:
             continue
         if r["arrived_short"]:

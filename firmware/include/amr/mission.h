@@ -164,6 +164,7 @@ typedef struct {
     bool arrived_short;          /* ARRIVED short of a goal a peer occupies */
     uint32_t blocked_replans;    /* replans because a map update blocked the path */
     amr_peer_guard_t peers;      /* the peers as checked (amr/peers.h) */
+    uint32_t rejected_logged;    /* peers.rejected when the last PEER_REJECTED event went out */
     /* moving aside for a peer (docs/fleet.md; amr/aside.h) */
     uint8_t aside;               /* AMR_MISSION_ASIDE_* */
     int32_t aside_for;           /* the peer it makes way for */
