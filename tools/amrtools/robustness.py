@@ -121,7 +121,15 @@ class Row:
     collisions_ref: int = 0
     actuation_delay: int = 0
     pose_filter: float = 1.0
+    arrival_s: list[float] = field(default_factory=list)  # simulated s, the arrived runs
     failures: list[str] = field(default_factory=list)
+
+    def arrival(self) -> str:
+        """Mean / max arrival time of the arrived runs (s), '-' without any."""
+        if not self.arrival_s:
+            return "-"
+        return (f"{sum(self.arrival_s) / len(self.arrival_s):.1f} / "
+                f"{max(self.arrival_s):.1f}")
 
 
 def run_one(amr_sim: str, specs: Sequence[str], extra: Sequence[str], seed: int, log: str) -> dict:
@@ -156,6 +164,8 @@ def evaluate(amr_sim: str, seeds: int, tolerance: float, cases: Sequence[Case]) 
                 fe = float(d["final_error"])
                 ok = d["state"] == "arrived" and fe <= tolerance
                 row.arrived += ok
+                if ok:
+                    row.arrival_s.append(float(d["arrival_s"]))
                 row.max_final_error = max(row.max_final_error, fe)
                 row.max_cross_track = max(row.max_cross_track, float(d["max_cross_track"]))
                 row.replans += int(d["replans"])
@@ -172,13 +182,15 @@ def evaluate(amr_sim: str, seeds: int, tolerance: float, cases: Sequence[Case]) 
 def table(rows: Sequence[Row]) -> list[str]:
     out = [
         "| fault | runs | arrived | max final error (m) | max cross-track (m) | replans "
-        "| collisions (sim / ref) | compensated delay | filter weight |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| collisions (sim / ref) | arrival, mean / max (s) | compensated delay "
+        "| filter weight |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         out.append(f"| {r.fault} | {r.runs} | {r.arrived} | {r.max_final_error:.4f} | "
                    f"{r.max_cross_track:.4f} | {r.replans} | {r.collisions_sim} / "
-                   f"{r.collisions_ref} | {r.actuation_delay} | {r.pose_filter:.3f} |")
+                   f"{r.collisions_ref} | {r.arrival()} | {r.actuation_delay} | "
+                   f"{r.pose_filter:.3f} |")
     return out
 
 
@@ -297,7 +309,9 @@ def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: fl
         f"Arrived: the mission reached ARRIVED and the true final error is at most "
         f"{tolerance:.2f} m. Collisions: runs whose true driven path breaks the clearance, "
         "by `driven_collision_free` (sim) / by `refpath.check_path` on the AMR0/TRUTH "
-        "poses of the run's LCM log (ref). Replans: total over the runs. Compensated delay "
+        "poses of the run's LCM log (ref). Replans: total over the runs. Arrival: the "
+        "simulated time from the start to ARRIVED (`arrival_s`), over the arrived runs. "
+        "Compensated delay "
         "and filter weight: what the firmware was told (`--actuation-delay`, "
         "`--pose-filter`; by default the injected delay and the Kalman weight of the "
         "injected noise, see below).",
