@@ -391,8 +391,14 @@ static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *
 {
     float lag = amr_distf(pose->x, pose->y, now->x, now->y);
     float t_before = m->t;
-    if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error) || now->done) {
+    if (now->done) {
         m->t += ts;
+    } else if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error)) {
+        /* slowed down while the tracker sees lost commands (time scaling;
+         * the time slowed is not counted against the timeout) */
+        float scale = amr_tracker_time_scale(&m->tracker);
+        m->t += scale * ts;
+        m->t_total -= (1.0f - scale) * ts;
     }
     amr_mission_sample_ref(m, m->t, next);
     peer_rule_t rule = peer_rule(m, here, next);

@@ -21,6 +21,7 @@ amr_err_t amr_tracker_init(amr_tracker_t *tk, const amr_robot_params_t *robot, f
     tk->filter = 1.0f;
     tk->lossy = 0u;
     tk->losses = 0u;
+    tk->scale = 1.0f;
     amr_tracker_reset(tk);
     return AMR_OK;
 }
@@ -119,6 +120,21 @@ static void watch_losses(amr_tracker_t *tk, const amr_tracker_sent_t *odo)
     } else if (tk->lossy > 0u) {
         tk->lossy--;
     }
+    /* the reference's time scale: towards the lossy speed while losses
+     * are seen, back to 1 after, by at most one ramp step per period */
+    const float step = (1.0f - AMR_TRACKER_LOSS_SPEED) / (float)AMR_TRACKER_LOSS_RAMP;
+    if (tk->lossy > 0u) {
+        float s = tk->scale - step;
+        tk->scale = s > AMR_TRACKER_LOSS_SPEED ? s : AMR_TRACKER_LOSS_SPEED;
+    } else if (tk->scale < 1.0f) {
+        float s = tk->scale + step;
+        tk->scale = s < 1.0f ? s : 1.0f;
+    }
+}
+
+float amr_tracker_time_scale(const amr_tracker_t *tk)
+{
+    return tk->scale;
 }
 
 amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,

@@ -31,6 +31,16 @@
 #define AMR_TRACKER_LOSS_HEADING 0.5f
 #define AMR_TRACKER_LOSS_TOL 1e-3f
 #define AMR_TRACKER_LOSS_HOLD 50u
+/* In the lossy mode the reference slows down (amr_tracker_time_scale):
+ * its time advances by scale Ts per period, the scale moving towards
+ * AMR_TRACKER_LOSS_SPEED by at most (1 - AMR_TRACKER_LOSS_SPEED) /
+ * AMR_TRACKER_LOSS_RAMP per period, and back to 1 at the same rate once
+ * the mode has run out. A lost command is seen d + 1 periods after it
+ * was sent; at speed fraction s the robot drives s of the distance in
+ * that time and the reference's turn-rate steps (kappa v) shrink by s,
+ * so the drift a loss leaves shrinks by about s^2. */
+#define AMR_TRACKER_LOSS_SPEED 0.5f
+#define AMR_TRACKER_LOSS_RAMP 10u
 
 /* A wheel command as the tracker sent it (m/s), for the predictor. */
 typedef struct {
@@ -53,6 +63,7 @@ typedef struct {
     amr_tracker_sent_t sent[AMR_TRACKER_MAX_DELAY + 1]; /* newest at head */
     uint32_t lossy;    /* periods left in the lossy mode (kept by the reset) */
     uint32_t losses;   /* periods the odometry disagreed with the command */
+    float scale;       /* the reference's time scale (kept by the reset) */
 } amr_tracker_t;
 
 /* No delay compensation, no filter (delay 0, filter 1). */
@@ -105,6 +116,18 @@ amr_tracker_sent_t amr_tracker_wheels(const amr_tracker_t *tk, float v, float w)
  * may be NULL; AMR_ERR_ARG for a non-finite measurement or odometry. */
 amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
                               const amr_tracker_sent_t *odo, amr_pose_t *est, amr_pose_t *pred);
+
+/* The time scale of the reference for this period, (0, 1]: how far the
+ * mission advances the reference's time per period, in periods. 1 while
+ * no loss is seen; in the lossy mode it falls from 1 by
+ * (1 - AMR_TRACKER_LOSS_SPEED) / AMR_TRACKER_LOSS_RAMP per period to
+ * AMR_TRACKER_LOSS_SPEED and, once the mode has run out, rises back at
+ * the same rate (updated by amr_tracker_predict with odometry). On a
+ * reference of speed v the scaled speed is scale v, and the scale's own
+ * part of its acceleration at most (1 - AMR_TRACKER_LOSS_SPEED) v /
+ * (AMR_TRACKER_LOSS_RAMP Ts) (0.1 m/s^2 at 0.4 m/s, Ts 0.2 s): no sudden
+ * stop. */
+float amr_tracker_time_scale(const amr_tracker_t *tk);
 
 /* The wheel command for the coming period, from the pose at which it will
  * act (the measured pose, or amr_tracker_predict's prediction under an
