@@ -68,6 +68,7 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->retreats = 0;
     m->arrived_short = false;
     m->blocked_replans = 0;
+    m->brakes = 0;
     m->ref_cached = false;
     memset(&m->cmd, 0, sizeof m->cmd);
     m->aside = AMR_MISSION_ASIDE_NONE;
@@ -580,6 +581,31 @@ static void aside_release(amr_mission_t *m)
     set_state(m, AMR_MISSION_PLAN, "back to the goal");
 }
 
+/* Lost commands seen under an actuation delay: true when the commands in
+ * flight, driven from the estimate of the present pose, would break the
+ * clearance (then the mission brakes: the local brake is not delayed, and
+ * the commands in flight are discarded). Not from inside the clearance. */
+static bool in_flight_unsafe(amr_mission_t *m, const amr_pose_t *here)
+{
+    const amr_map_t *map = m->cfg.plan.map;
+    const float c = m->cfg.plan.clearance;
+    if (m->tracker.lossy == 0u || m->tracker.delay == 0u ||
+        !amr_segment_free(map, here->x, here->y, here->x, here->y, c)) {
+        return false;
+    }
+    amr_pose_t p[AMR_TRACKER_MAX_DELAY > 0 ? AMR_TRACKER_MAX_DELAY : 1];
+    uint32_t n = amr_tracker_in_flight(&m->tracker, p);
+    float x = here->x, y = here->y;
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!amr_segment_free(map, x, y, p[i].x, p[i].y, c)) {
+            return true;
+        }
+        x = p[i].x;
+        y = p[i].y;
+    }
+    return false;
+}
+
 /* One period of TRACK: the pose estimate and prediction, the turn to the
  * start heading, arrival / drift / timeout, the reference's advance under
  * the peer rules, the command. */
@@ -600,6 +626,12 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
     if (amr_tracker_predict(&m->tracker, &meas, m->cfg.odometry ? &odo : NULL, &here, &pose) !=
         AMR_OK) {
         fault(m, AMR_ERR_ARG);
+        return;
+    }
+    if (in_flight_unsafe(m, &here)) {
+        m->t_total += ts;
+        m->brakes++;
+        stop(m);
         return;
     }
     amr_traj_ref_t next;

@@ -179,6 +179,18 @@ amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
     return AMR_OK;
 }
 
+uint32_t amr_tracker_in_flight(const amr_tracker_t *tk, amr_pose_t *p)
+{
+    uint32_t n = tk->delay < tk->n_sent ? tk->delay : tk->n_sent;
+    amr_pose_t q = tk->est;
+    for (uint32_t i = 0; i < n; ++i) {
+        amr_tracker_sent_t u = sent_ago(tk, n - i);
+        amr_plant_step(&q, u.v_r, u.v_l, tk->robot.L, tk->ts);
+        p[i] = q;
+    }
+    return n;
+}
+
 /* The command for platform speeds (v, w): saturated with yaw priority,
  * through the inverse dynamic model (Eqs. 23-30), remembered for the next
  * period's accelerations and the delay prediction. */

@@ -163,6 +163,7 @@ typedef struct {
     uint32_t retreats;           /* periods spent backing off for such a peer */
     bool arrived_short;          /* ARRIVED short of a goal a peer occupies */
     uint32_t blocked_replans;    /* replans because a map update blocked the path */
+    uint32_t brakes;             /* periods braked: commands in flight would hit */
     amr_peer_guard_t peers;      /* the peers as checked (amr/peers.h) */
     /* moving aside for a peer (docs/fleet.md; amr/aside.h) */
     uint8_t aside;               /* AMR_MISSION_ASIDE_* */

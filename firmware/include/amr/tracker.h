@@ -129,6 +129,12 @@ amr_err_t amr_tracker_predict(amr_tracker_t *tk, const amr_pose_t *measured,
  * stop. */
 float amr_tracker_time_scale(const amr_tracker_t *tk);
 
+/* The poses the commands in flight will carry the robot to if they all
+ * arrive: p[i] after the i + 1 oldest of them, driven (amr_plant_step)
+ * from the estimate of the last amr_tracker_predict; returns their number
+ * (the delay, or fewer after a reset). p holds AMR_TRACKER_MAX_DELAY. */
+uint32_t amr_tracker_in_flight(const amr_tracker_t *tk, amr_pose_t *p);
+
 /* The wheel command for the coming period, from the pose at which it will
  * act (the measured pose, or amr_tracker_predict's prediction under an
  * actuation delay), the reference the previous command aimed at (`now`)
