@@ -566,6 +566,90 @@ START_TEST(lost_command_bounds_heading_and_gain_analytic)
 }
 END_TEST
 
+/* A lost command slows the reference down (time scaling): on a straight
+ * cruise at 0.4 m/s the reference advances scale * 0.4 * Ts per period,
+ * the scale falling by (1 - 0.5) / 10 per period from the loss to 0.5,
+ * held there until the lossy mode has run out (50 periods after the
+ * loss), then rising back to 1 at the same rate; the reference's
+ * deceleration is (1 - 0.5) 0.4 / (10 Ts) = 0.1 m/s^2, never a stop.
+ * Edge cases: the scale at the loss period itself, the exact floor, the
+ * period the mode runs out, no delay (speed kept), no odometry. */
+START_TEST(lost_command_slows_reference_ramped_analytic)
+{
+    const double ts = 0.2, v = 0.4, step = (1.0 - 0.5) / 10.0;
+    amr_map_t m;
+    empty_map(&m);
+    amr_traj_limits_t lim;
+    limits(&lim);
+    float xy[] = {0.5f, 4.0f, 9.5f, 4.0f};
+    ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 2, &lim), AMR_OK);
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 1u, 1.0f); /* delay 1: nothing sent, so 0 should act */
+    ck_assert_float_eq(amr_tracker_time_scale(&tk), 1.0f);
+    amr_pose_t z = {0.5f, 4.0f, 0.0f};
+    const amr_tracker_sent_t agree = {0.0f, 0.0f}, lost = {0.1f, 0.1f};
+    float t = 1.0f; /* past the 0.8 s of acceleration: cruising at 0.4 m/s */
+    amr_traj_ref_t prev, r;
+    amr_traj_sample(&g_tr, t, &prev);
+    double chord_prev = v * ts;
+    for (uint32_t j = 1; j <= 70u; ++j) {
+        /* period 1: the encoders disagree with what should have acted */
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, j == 1u ? &lost : &agree, NULL, NULL), AMR_OK);
+        double want = j <= 50u ? fmax(0.5, 1.0 - j * step) : fmin(1.0, 0.5 + (j - 50u) * step);
+        float sc = amr_tracker_time_scale(&tk);
+        ck_assert_msg(fabs(sc - want) < 1e-6, "period %u: scale %.7f, want %.7f", j, (double)sc, want);
+        t += sc * (float)ts;
+        amr_traj_sample(&g_tr, t, &r);
+        ck_assert_float_eq_tol(r.v, 0.4f, 1e-4f); /* still on the cruise */
+        double chord = hypot((double)r.x - prev.x, (double)r.y - prev.y);
+        ck_assert_msg(fabs(chord - want * v * ts) < 1e-5, "period %u: chord %.6f, want %.6f", j,
+                      chord, want * v * ts);
+        double acc = (chord - chord_prev) / (ts * ts);
+        ck_assert_msg(fabs(acc) <= step * v / ts + 1e-3, "period %u: acceleration %.5f", j, acc);
+        chord_prev = chord;
+        prev = r;
+    }
+    ck_assert_float_eq(amr_tracker_time_scale(&tk), 1.0f);
+    ck_assert_uint_eq(tk.losses, 1u);
+    /* without odometry nothing is watched; without a delay the loss is
+     * seen after one period and the speed is kept: the scale stays 1 */
+    tracker_with(&tk, 1.0f, 1u, 1.0f);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, NULL), AMR_OK);
+    ck_assert_float_eq(amr_tracker_time_scale(&tk), 1.0f);
+    tracker_with(&tk, 1.0f, 0u, 1.0f);
+    ck_assert_int_eq(amr_tracker_predict(&tk, &z, &lost, NULL, NULL), AMR_OK);
+    ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD);
+    ck_assert_float_eq(amr_tracker_time_scale(&tk), 1.0f);
+}
+END_TEST
+
+/* The commands in flight as the mission's brake sees them: under delay 2,
+ * two straight commands of 0.3 m/s from the origin carry the robot to
+ * x = 0.06 and 0.12 m (Eqs. 3-4); none after the reset. */
+START_TEST(in_flight_poses_straight_analytic)
+{
+    amr_tracker_t tk;
+    tracker_with(&tk, 1.0f, 2u, 1.0f);
+    amr_pose_t z = {0.0f, 0.0f, 0.0f}, pred, p[AMR_TRACKER_MAX_DELAY];
+    amr_wheel_cmd_t c;
+    for (int k = 1; k <= 2; ++k) {
+        ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, &pred), AMR_OK);
+        amr_traj_ref_t now = {pred.x, 0.0f, 0.0f, 0.3f, 0.0f, pred.x, false};
+        amr_traj_ref_t next = {pred.x + 0.06f, 0.0f, 0.0f, 0.3f, 0.0f, pred.x + 0.06f, false};
+        ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
+    }
+    ck_assert_uint_eq(amr_tracker_in_flight(&tk, p), 2u);
+    for (int i = 0; i < 2; ++i) {
+        ck_assert_msg(fabs(p[i].x - 0.06 * (i + 1)) < 1e-6 && fabs(p[i].y) < 1e-7 &&
+                          fabs(p[i].theta) < 1e-7,
+                      "pose %d: (%.7f, %.7f, %.7f)", i, (double)p[i].x, (double)p[i].y,
+                      (double)p[i].theta);
+    }
+    amr_tracker_reset(&tk);
+    ck_assert_uint_eq(amr_tracker_in_flight(&tk, p), 0u);
+}
+END_TEST
+
 /* The whole mission on the host port: a wall between start and goal. */
 START_TEST(mission_arrives_on_host_plant)
 {
@@ -644,6 +728,8 @@ static Suite *control_suite(void)
     tcase_add_test(u, predictor_edge_cases);
     tcase_add_test(u, odometry_prior_analytic);
     tcase_add_test(u, lost_command_bounds_heading_and_gain_analytic);
+    tcase_add_test(u, lost_command_slows_reference_ramped_analytic);
+    tcase_add_test(u, in_flight_poses_straight_analytic);
     tcase_add_test(u, mission_arrives_on_host_plant);
     tcase_add_test(u, mission_unreachable_goal_faults);
     suite_add_tcase(s, u);

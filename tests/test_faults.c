@@ -263,10 +263,12 @@ START_TEST(saturation_known_keeps_delay_deadbeat)
     ck_assert_uint_eq(d.ticks, ref.ticks + 2u);
     ck_assert_float_le(d.final_error, 1e-4f);
     ck_assert_msg(d.min_clearance >= 0.15f - 1e-5f, "clearance %.5f", (double)d.min_clearance);
+    ck_assert_uint_eq(g_m.tracker.losses, 0u); /* the motors never clipped */
     fw.motor_limit = 0.0f;
     d = drive_fw(&f, &fw);
-    ck_assert_msg(d.st != AMR_MISSION_ARRIVED || d.replans > 0 || d.final_error > 1e-3f,
-                  "limit not known: deadbeat anyway");
+    /* not told: the encoders show the clipping as disagreement (the lossy
+     * mode, which under the delay also slows the reference down) */
+    ck_assert_msg(g_m.tracker.losses > 0u, "limit not known: no clipping seen");
     /* a reserve outside [0, 1) is refused */
     amr_map_t m;
     wall_map(&m);

@@ -121,9 +121,10 @@ static void watch_losses(amr_tracker_t *tk, const amr_tracker_sent_t *odo)
         tk->lossy--;
     }
     /* the reference's time scale: towards the lossy speed while losses
-     * are seen, back to 1 after, by at most one ramp step per period */
+     * are seen under an actuation delay (without one a loss is seen after
+     * one period), back to 1 after, by at most one ramp step per period */
     const float step = (1.0f - AMR_TRACKER_LOSS_SPEED) / (float)AMR_TRACKER_LOSS_RAMP;
-    if (tk->lossy > 0u) {
+    if (tk->lossy > 0u && tk->delay > 0u) {
         float s = tk->scale - step;
         tk->scale = s > AMR_TRACKER_LOSS_SPEED ? s : AMR_TRACKER_LOSS_SPEED;
     } else if (tk->scale < 1.0f) {

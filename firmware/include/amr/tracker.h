@@ -31,7 +31,8 @@
 #define AMR_TRACKER_LOSS_HEADING 0.5f
 #define AMR_TRACKER_LOSS_TOL 1e-3f
 #define AMR_TRACKER_LOSS_HOLD 50u
-/* In the lossy mode the reference slows down (amr_tracker_time_scale):
+/* In the lossy mode under an actuation delay (d >= 1) the reference
+ * slows down (amr_tracker_time_scale):
  * its time advances by scale Ts per period, the scale moving towards
  * AMR_TRACKER_LOSS_SPEED by at most (1 - AMR_TRACKER_LOSS_SPEED) /
  * AMR_TRACKER_LOSS_RAMP per period, and back to 1 at the same rate once
