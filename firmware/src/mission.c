@@ -581,10 +581,8 @@ static void aside_release(amr_mission_t *m)
     set_state(m, AMR_MISSION_PLAN, "back to the goal");
 }
 
-/* Lost commands seen under an actuation delay: true when the commands in
- * flight, driven from the estimate of the present pose, would break the
- * clearance (then the mission brakes: the local brake is not delayed, and
- * the commands in flight are discarded). Not from inside the clearance. */
+/* Losses seen under a delay: true when the commands in flight, driven from
+ * the estimate, would break the clearance (not from inside it): brake. */
 static bool in_flight_unsafe(amr_mission_t *m, const amr_pose_t *here)
 {
     const amr_map_t *map = m->cfg.plan.map;
@@ -593,7 +591,7 @@ static bool in_flight_unsafe(amr_mission_t *m, const amr_pose_t *here)
         !amr_segment_free(map, here->x, here->y, here->x, here->y, c)) {
         return false;
     }
-    amr_pose_t p[AMR_TRACKER_MAX_DELAY > 0 ? AMR_TRACKER_MAX_DELAY : 1];
+    amr_pose_t p[AMR_TRACKER_MAX_DELAY + 1]; /* + 1: never empty */
     uint32_t n = amr_tracker_in_flight(&m->tracker, p);
     float x = here->x, y = here->y;
     for (uint32_t i = 0; i < n; ++i) {

@@ -83,18 +83,15 @@ WHY: dict[str, str] = {
     "noise 0.01 m, not filtered": "the tracker chases the raw noise; where the reference "
     "waits for the robot (hold) the chord to it is a few cm long and its direction is mostly "
     "noise, so the robot turns towards noise and leaves the path",
-    "drop 0.2 + delay 5": "a lost command is only seen when it should have acted, d = 5 "
-    "periods after it was sent, and the 5 commands then in flight were computed for the pose "
-    "it would have reached: a command lost where the reference's turn rate jumps (the ends of "
-    "a fillet: up to 2.2 rad/s, 0.43 rad per period; the motors hold the previous one) leaves "
-    "a heading error that the robot drives for d periods before the first correction can act, "
-    "about d v Ts sin(0.43) = 0.17 m at 0.4 m/s. The lossy mode (gain 0.3, heading bound) "
-    "keeps the corrections from cascading, but not that first error; the runs that collide "
-    "do so at the 0.6 rad corner near (2.25, 5.4), next to a wall, by up to 20 mm "
-    "(`refpath.check_path`, seeds 7, 8, 11, 19)",
+    "drop 0.2 + delay 5": "a lost command is only seen d + 1 = 6 periods after it was sent, "
+    "and the 5 commands then in flight were computed for a robot that drove it; the slowed "
+    "reference and the brake (see Lost commands below) kept seeds 1..100 clear: a regression",
+    "drop 0.2 + delay 5, gain 0.5": "a lost command is only seen d + 1 = 6 periods after it "
+    "was sent. At the default gain the slowed reference and the brake (see Lost commands "
+    "below) keep every run clear; at gain 0.5 the corrections are larger until the lossy "
+    "mode lowers the gain, and one run still breaks the clearance: not fixed",
     "drop 0.2 + delay 2, gain 0.5": "as drop 0.2 + delay 5 with two periods in flight; at "
     "the default gain the lossy mode (gain 0.3 and the heading bound) arrives clean",
-    "drop 0.2 + delay 5, gain 0.5": "see drop 0.2 + delay 5",
     "drop 0.2 + noise 0.01 m, no odometry": "the filter's prior assumes the command was "
     "driven; after a lost command the estimate runs ahead of the robot and the filter "
     "(weight 0.39) takes several periods to pull it back (expected: the row odometry fixes)",
@@ -273,8 +270,23 @@ DESIGN = """\
   for bit). The loss gain and bound were chosen by measurement (Case A, 20
   seeds, at gain 0.3 / 0.5 with bound 0.3 / 0.5 / none): 0.3 / 0.5 was the
   only one with no collision in drop, drop + delay 1 and 2, drop + noise.
-  Drop + delay 5 keeps a few (see above): the first error of a lost command
-  is not seen for d periods. `--odometry off` switches the watch off too.
+  `--odometry off` switches the watch off too.
+  Under an actuation delay (d >= 1) two more rules apply while the lossy
+  mode is on, because a loss is then seen only d + 1 periods after the
+  command was sent and the d commands in flight were computed for a robot
+  that drove it (drop 0.2 + delay 5 broke the clearance in 4 of 20 runs,
+  at the corner near (2.25, 5.4), by up to 20 mm, and at the corner near
+  (5.2, 4.4) in another): the reference slows down to half its speed
+  (time scaling, ramped over 10 periods: at most 0.1 m/s^2 more
+  deceleration, `lost_command_slows_reference_ramped_analytic`), which
+  shrinks the drift of a loss by about s^2 = 1/4; and when the commands in
+  flight, driven from the estimate, would break the clearance, the mission
+  brakes (the local brake is not delayed and discards them;
+  `amr_tracker_in_flight`, `in_flight_unsafe` in `firmware/src/mission.c`).
+  Each alone left collisions on seeds 1..100 (slowdown: 4, brake: 3 in
+  drop + delay 5, brake: 2 in drop + delay 2); together none. The cost is
+  time: the drop + delay rows arrive in about 40 s instead of 25 s.
+  Without a delay nothing changed (drop, drop + noise).
   An uncompensated delay also shows up as disagreement, which is why the
   "not compensated" rows now arrive (gain 0.3 is stable under one period
   of delay), with drift replans on the way.

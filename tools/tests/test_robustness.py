@@ -64,5 +64,7 @@ def test_known_motor_limit_is_what_fixes_saturation_with_delay(amr_sim: str) -> 
                     if c[0] == "saturate 0.35 + delay 2, limit not told")
     r = robustness.evaluate(amr_sim, 1, 0.10, [told])[0]
     assert (r.arrived, r.collisions_sim, r.collisions_ref, r.replans) == (1, 0, 0, 0), r
-    r = robustness.evaluate(amr_sim, 1, 0.10, [not_told])[0]
-    assert r.collisions_sim == 1 or r.replans > 0, r
+    # not told, the encoders show the clipping: the lossy mode slows the
+    # reference down under the delay, so the robot arrives, but later
+    r2 = robustness.evaluate(amr_sim, 1, 0.10, [not_told])[0]
+    assert r2.arrived == 1 and r2.arrival_s[0] > r.arrival_s[0] + 1.0, (r, r2)
