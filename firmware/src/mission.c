@@ -68,6 +68,7 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->retreats = 0;
     m->arrived_short = false;
     m->blocked_replans = 0;
+    m->brakes = 0;
     m->ref_cached = false;
     memset(&m->cmd, 0, sizeof m->cmd);
     m->aside = AMR_MISSION_ASIDE_NONE;
@@ -392,8 +393,14 @@ static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *
 {
     float lag = amr_distf(pose->x, pose->y, now->x, now->y);
     float t_before = m->t;
-    if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error) || now->done) {
+    if (now->done) {
         m->t += ts;
+    } else if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error)) {
+        /* slowed down while the tracker sees lost commands (time scaling;
+         * the time slowed is not counted against the timeout) */
+        float scale = amr_tracker_time_scale(&m->tracker);
+        m->t += scale * ts;
+        m->t_total -= (1.0f - scale) * ts;
     }
     amr_mission_sample_ref(m, m->t, next);
     peer_rule_t rule = peer_rule(m, here, next);
@@ -575,6 +582,29 @@ static void aside_release(amr_mission_t *m)
     set_state(m, AMR_MISSION_PLAN, "back to the goal");
 }
 
+/* Losses seen under a delay: true when the commands in flight, driven from
+ * the estimate, would break the clearance (not from inside it): brake. */
+static bool in_flight_unsafe(amr_mission_t *m, const amr_pose_t *here)
+{
+    const amr_map_t *map = m->cfg.plan.map;
+    const float c = m->cfg.plan.clearance;
+    if (m->tracker.lossy == 0u || m->tracker.delay == 0u ||
+        !amr_segment_free(map, here->x, here->y, here->x, here->y, c)) {
+        return false;
+    }
+    amr_pose_t p[AMR_TRACKER_MAX_DELAY + 1]; /* + 1: never empty */
+    uint32_t n = amr_tracker_in_flight(&m->tracker, p);
+    float x = here->x, y = here->y;
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!amr_segment_free(map, x, y, p[i].x, p[i].y, c)) {
+            return true;
+        }
+        x = p[i].x;
+        y = p[i].y;
+    }
+    return false;
+}
+
 /* One period of TRACK: the pose estimate and prediction, the turn to the
  * start heading, arrival / drift / timeout, the reference's advance under
  * the peer rules, the command. */
@@ -595,6 +625,12 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
     if (amr_tracker_predict(&m->tracker, &meas, m->cfg.odometry ? &odo : NULL, &here, &pose) !=
         AMR_OK) {
         fault(m, AMR_ERR_ARG);
+        return;
+    }
+    if (in_flight_unsafe(m, &here)) {
+        m->t_total += ts;
+        m->brakes++;
+        stop(m);
         return;
     }
     amr_traj_ref_t next;
