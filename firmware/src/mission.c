@@ -582,29 +582,6 @@ static void aside_release(amr_mission_t *m)
     set_state(m, AMR_MISSION_PLAN, "back to the goal");
 }
 
-/* Losses seen under a delay: true when the commands in flight, driven from
- * the estimate, would break the clearance (not from inside it): brake. */
-static bool in_flight_unsafe(amr_mission_t *m, const amr_pose_t *here)
-{
-    const amr_map_t *map = m->cfg.plan.map;
-    const float c = m->cfg.plan.clearance;
-    if (m->tracker.lossy == 0u || m->tracker.delay == 0u ||
-        !amr_segment_free(map, here->x, here->y, here->x, here->y, c)) {
-        return false;
-    }
-    amr_pose_t p[AMR_TRACKER_MAX_DELAY + 1]; /* + 1: never empty */
-    uint32_t n = amr_tracker_in_flight(&m->tracker, p);
-    float x = here->x, y = here->y;
-    for (uint32_t i = 0; i < n; ++i) {
-        if (!amr_segment_free(map, x, y, p[i].x, p[i].y, c)) {
-            return true;
-        }
-        x = p[i].x;
-        y = p[i].y;
-    }
-    return false;
-}
-
 /* One period of TRACK: the pose estimate and prediction, the turn to the
  * start heading, arrival / drift / timeout, the reference's advance under
  * the peer rules, the command. */
@@ -627,7 +604,8 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
         fault(m, AMR_ERR_ARG);
         return;
     }
-    if (in_flight_unsafe(m, &here)) {
+    if (m->tracker.lossy > 0u && m->tracker.delay > 0u &&
+        !amr_tracker_in_flight_free(&m->tracker, m->cfg.plan.map, m->cfg.plan.clearance, &here)) {
         m->t_total += ts;
         m->brakes++;
         stop(m);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "amr/collide.h"
 #include "amr/mathf.h"
 
 amr_err_t amr_tracker_init(amr_tracker_t *tk, const amr_robot_params_t *robot, float ts,
@@ -284,4 +285,23 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     float v = (ff_dist + g * (dist - ff_dist)) / ts;
     float w = (ff_turn + g * amr_wrap_pi(turn - ff_turn)) / ts;
     return command(tk, v, w, out);
+}
+
+bool amr_tracker_in_flight_free(const amr_tracker_t *tk, const amr_map_t *map, float c,
+                                const amr_pose_t *here)
+{
+    if (!amr_segment_free(map, here->x, here->y, here->x, here->y, c)) {
+        return true; /* already inside: braking would not get it out */
+    }
+    amr_pose_t p[AMR_TRACKER_MAX_DELAY + 1]; /* + 1: never empty */
+    uint32_t n = amr_tracker_in_flight(tk, p);
+    float x = here->x, y = here->y;
+    for (uint32_t i = 0; i < n; ++i) {
+        if (!amr_segment_free(map, x, y, p[i].x, p[i].y, c)) {
+            return false;
+        }
+        x = p[i].x;
+        y = p[i].y;
+    }
+    return true;
 }

@@ -18,6 +18,7 @@
 #include "amr/config.h"
 #include "amr/err.h"
 #include "amr/kinematics.h"
+#include "amr/map.h"
 #include "amr/trajectory.h"
 
 /* Lost commands (amr_tracker_predict with odometry): a period whose
@@ -135,6 +136,13 @@ float amr_tracker_time_scale(const amr_tracker_t *tk);
  * from the estimate of the last amr_tracker_predict; returns their number
  * (the delay, or fewer after a reset). p holds AMR_TRACKER_MAX_DELAY. */
 uint32_t amr_tracker_in_flight(const amr_tracker_t *tk, amr_pose_t *p);
+
+/* False when the commands in flight (amr_tracker_in_flight), driven from
+ * here, would break clearance c on map: the mission brakes then, while
+ * losses are seen under a delay. True from a pose already inside the
+ * clearance (braking there would not get it out; the tracker steers back). */
+bool amr_tracker_in_flight_free(const amr_tracker_t *tk, const amr_map_t *map, float c,
+                                const amr_pose_t *here);
 
 /* The wheel command for the coming period, from the pose at which it will
  * act (the measured pose, or amr_tracker_predict's prediction under an
