@@ -29,10 +29,10 @@ static void robot_telemetry(void *user, const char *channel, const uint8_t *data
         r->have_pending = true;
     } else if (is_topic_of(channel, r->id, "TRAJ") && sim_traj_decode(r->id, data, len, &r->traj)) {
         r->traj_new = true;
-        if (len <= sizeof r->traj_msg) { /* for --robot: sent again with each heartbeat */
-            memcpy(r->traj_msg, data, len);
-            r->traj_len = len;
-        }
+        uint32_t slot = ++r->trajs_sent % SIM_TX_TRAJS; /* for --robot: sent again with the heartbeats */
+        r->traj_len[slot] = len <= sizeof r->traj_msg[slot] ? len : 0u;
+        memcpy(r->traj_msg[slot], data, r->traj_len[slot]);
+        r->traj_seq[slot] = r->traj.seq;
     }
 }
 
@@ -233,16 +233,16 @@ static void settle_robot(sim_world_t *w, sim_robot_t *r)
     publish_truth(r);
 }
 
-/* Separation between the robots' true poses (local) or the last STATE
- * heard (remote). */
+/* Separation between the robots' true poses (local) or the STATE of the
+ * last TICK handed over (remote). */
 static void separation(sim_world_t *w)
 {
     for (uint32_t i = 0; i < w->n; ++i) {
         for (uint32_t j = i + 1; j < w->n; ++j) {
             const sim_robot_t *a = &w->robot[i], *b = &w->robot[j];
-            if (!(a->local || a->n_rx) || !(b->local || b->n_rx)) continue;
-            float ax = a->local ? a->hal.pose.x : a->rx[0].x, ay = a->local ? a->hal.pose.y : a->rx[0].y;
-            float bx = b->local ? b->hal.pose.x : b->rx[0].x, by = b->local ? b->hal.pose.y : b->rx[0].y;
+            if (!(a->local || a->have_seen) || !(b->local || b->have_seen)) continue;
+            float ax = a->local ? a->hal.pose.x : a->seen.x, ay = a->local ? a->hal.pose.y : a->seen.y;
+            float bx = b->local ? b->hal.pose.x : b->seen.x, by = b->local ? b->hal.pose.y : b->seen.y;
             float d = amr_distf(ax, ay, bx, by);
             /* NaN-safe: a local robot's true pose that is not finite is a
              * failure (0); a remote pose is a report, and one that is not
@@ -284,11 +284,16 @@ void sim_run(sim_world_t *w)
     double t0 = now_ms();
     for (uint32_t k = 0;; ++k) {
         float t = (float)k * ts;
+        uint64_t ts_us = (uint64_t)(ts * 1e6f + 0.5f);
+        /* --robot: the peers' TICKs of the tick before; the run ends where
+         * one process ends it, after the tick no robot was under way */
+        if (me != NULL && k > 0 &&
+            !sim_remote_sync(w, me, (uint64_t)(k - 1u) * ts_us, amr_drive_under_way(&me->drive))) {
+            break;
+        }
         next_event = apply_events(w, next_event, t);
         if (me == NULL) {
             deliver_local(w);
-        } else if (k > 0) {
-            sim_remote_sync(w, me, (uint64_t)(k - 1u) * (uint64_t)(ts * 1e6f + 0.5f));
         }
         bool passes = false, under_way = false, ticked = true;
         for (uint32_t i = 0; i < w->n; ++i) {
@@ -313,12 +318,12 @@ void sim_run(sim_world_t *w)
             under_way = under_way || amr_drive_under_way(&w->robot[i].drive);
         }
         if (me != NULL) {
-            sim_remote_keep(w, me);
+            sim_remote_keep(w, me, (uint64_t)k * ts_us);
         }
         separation(w);
-        /* --robot: on while a remote robot is under way, since a parked
-         * robot may have to move aside for it */
-        if (!under_way && !(me != NULL && w->remote_under_way)) {
+        /* --robot: the next sync decides (a parked robot may have to move
+         * aside for a remote one under way) */
+        if (!under_way && me == NULL) {
             break;
         }
         if (w->realtime) {

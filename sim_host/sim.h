@@ -29,6 +29,18 @@
 #include "scenario_load.h"
 
 #define SIM_MAX_ROBOTS AMR_SCN_MAX_ROBOTS
+#define SIM_RX_TICKS 4 /* a remote robot's newest TICKs kept (a true peer is at most a tick ahead) */
+#define SIM_RX_TRAJS 4 /* and its newest TRAJs, by seq (at most two a tick) */
+#define SIM_TX_TRAJS 4 /* a robot's own last TRAJ messages, sent again with the heartbeats */
+
+/* --robot: a robot's AMR<id>/TICK (sim_remote.h): the tick it closed and
+ * what one process would hand its peers after that tick. */
+typedef struct {
+    uint64_t tick_us;        /* the simulated time the tick began */
+    int8_t drive_state;      /* amr_drive_t.st after the tick: the loop goes on while one is under way */
+    hal_peer_t st;           /* the last STATE it published in that tick (the settle's final one too) */
+    int32_t seq;             /* that STATE's traj_seq: the TRAJ a peer must have with it */
+} sim_tick_t;
 
 typedef struct {
     int32_t id;
@@ -53,15 +65,19 @@ typedef struct {
     bool have_pending;
     hal_peer_traj_t traj;    /* the TRAJ it published last */
     bool traj_new;           /* not yet delivered to the peers */
-    uint8_t traj_msg[512];   /* its bytes */
-    uint32_t traj_len;
-    /* remote robots: the two newest STATEs and TRAJs received (newest first) */
-    hal_peer_t rx[2];
-    int32_t rx_seq[2];       /* their traj_seq */
+    /* for --robot: its last TRAJ messages (slot trajs_sent % SIM_TX_TRAJS
+     * the newest), sent again with each heartbeat */
+    uint8_t traj_msg[SIM_TX_TRAJS][512];
+    uint32_t traj_len[SIM_TX_TRAJS];
+    int32_t traj_seq[SIM_TX_TRAJS];
+    uint32_t trajs_sent;
+    /* remote robots: the newest TICKs (newest first) and TRAJs received */
+    sim_tick_t rx[SIM_RX_TICKS];
     uint32_t n_rx;
-    hal_peer_traj_t rx_traj[2];
+    hal_peer_traj_t rx_traj[SIM_RX_TRAJS];
     uint32_t n_rx_traj;
-    bool finished;           /* a remote robot's last STATE: idle, arrived or faulted */
+    hal_peer_t seen;         /* the STATE of the TICK last handed over (dropped or not) */
+    bool have_seen;
     bool ended;              /* its process said BYE: not waited for any more */
     bool absent;             /* missed a --peer-timeout: not waited for until back in step */
 } sim_robot_t;
@@ -80,15 +96,18 @@ typedef struct {
     int32_t only;            /* the one local robot, -1 for all */
     sim_robot_t *me;         /* only: that robot */
     uint64_t peer_trajs_received; /* only: TRAJs of remote robots kept */
-    bool remote_under_way;   /* only: a remote robot's last STATE was plan or track */
+    bool remote_under_way;   /* only: a remote robot's TICK said under way (or none came) */
     double peer_timeout_s;   /* only: wall seconds to wait for a peer's STATE */
     uint64_t peer_timeouts;
-    /* only: STATE messages that did not decode or came from further on
-     * than a period after the tick waited for (sync_t_us) */
+    /* only: TICK, TRAJ and BYE messages that did not decode, came from
+     * further on than a period after the tick waited for (sync_t_us), or
+     * contradict one received */
     uint64_t peer_messages_rejected;
     uint64_t sync_t_us;
     /* --peer-drop: each STATE a robot would receive is dropped with this
-     * probability (one stream, seeded --fault-seed) */
+     * probability (one stream, seeded --fault-seed; with --robot each
+     * process draws the whole stream as one process does and uses its own
+     * pairs, so the drops are the same) */
     sim_drop_t drop;
     bool realtime;           /* --realtime: one period per Ts of wall time */
     uint32_t late_periods;   /* --realtime: periods that ended after their time */
@@ -96,11 +115,13 @@ typedef struct {
     uint32_t ticks;          /* periods that passed */
     float min_sep;           /* smallest distance between two robots, INFINITY alone */
     double wall_ms;
-    /* only: our last STATE, republished while we wait for the peers */
+    /* only: our last TICK, republished while we wait for the peers */
     uint8_t last_state[256];
     uint32_t last_len;
-    uint8_t prev_state[256]; /* the one before, sent with it */
+    int32_t last_seq;
+    uint8_t prev_state[256]; /* the one before, sent with it (a peer a tick behind) */
     uint32_t prev_len;
+    int32_t prev_seq;
 } sim_world_t;
 
 /* Robot i of scn at the world's clearance: its mission, HAL and plant

@@ -3,7 +3,8 @@
 Runs a scenario once in one process (the reference) and N times as one process per
 robot on LCM loopback (udpm, ttl=0, a port of its own per run), with the same options
 (e.g. --peer-drop 0.1 --fault-seed 3), and counts per scenario: runs whose every
-robot's final pose equals the one-process run's bit for bit (the printed %.9g floats),
+robot's final pose equals the one-process run's bit for bit (the printed %.9g floats)
+(and those whose every robot summary field but the wall-clock times is equal),
 runs with a robot still under way (planning or tracking) when --max-time ended it
 (a deadlock or livelock), and the runs' peer timeouts. Issue 19 (docs/fleet.md).
 
@@ -33,6 +34,7 @@ class Tally:
     scenario: str
     runs: int = 0
     identical: int = 0
+    summaries: int = 0
     deadlocked: int = 0
     timeouts: int = 0
     failed: list[str] = field(default_factory=list)
@@ -42,6 +44,11 @@ def n_robots(scn: str) -> int:
     import yaml
     with open(scn, encoding="utf-8") as f:
         return len(yaml.safe_load(f)["robots"])
+
+
+def timeless(robot: dict) -> dict:
+    """A robot's summary without its wall-clock fields."""
+    return {k: v for k, v in robot.items() if k not in ("plan_ms", "wall_ms", "late_periods")}
 
 
 def one_process(amr_sim: str, scn: str, extra: Sequence[str]) -> dict:
@@ -85,6 +92,7 @@ def check(amr_sim: str, scenario: str, runs: int, extra: Sequence[str], port0: i
         poses = [s["robots"][0]["final_pose"] for s in many]
         same = poses == [r["final_pose"] for r in ref["robots"]]
         t.identical += same
+        t.summaries += all(timeless(s["robots"][0]) == timeless(r) for s, r in zip(many, ref["robots"]))
         t.deadlocked += any(s["robots"][0]["state"] in UNDER_WAY for s in many)
         t.timeouts += sum(s["peer_timeouts"] for s in many)
         if not same:
