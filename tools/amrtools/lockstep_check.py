@@ -123,7 +123,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"amr-lockstep-check: {scenario}: {e}", file=sys.stderr)
             return 1
         port += a.runs
-        print(f"{t.scenario} {' '.join(a.extra)}: {t.identical}/{t.runs} identical to one process, "
+        print(f"{t.scenario} {' '.join(a.extra)}: {t.identical}/{t.runs} identical to one process "
+              f"({t.summaries} with every robot's summary field equal), "
               f"{t.deadlocked} deadlocked, {t.timeouts} peer timeouts" +
               (f" ({'; '.join(t.failed)})" if t.failed else ""), flush=True)
         bad = bad or t.identical < t.runs

@@ -68,9 +68,11 @@ def spoof(url: str, stop: threading.Event, sent: list[int]) -> None:
         for rid in (0, 1):
             ch = f"AMR{rid}/STATE"
             lc.publish(ch, b"\x00garbage\xff")
+            lc.publish(f"AMR{rid}/TICK", b"\x00garbage\xff")
             fut = state_t()
             fut.utime, fut.x, fut.y, fut.mission_state = 10**13, 1.0, 1.0, 2
             lc.publish(ch, fut.encode())
+            lc.publish(f"AMR{rid}/TICK", fut.encode() + fut.encode())  # a tick from far on
             other = last.get(1 - rid)
             mine = last.get(rid)
             if mine is not None:
@@ -169,39 +171,75 @@ def run_processes(amr_sim: str, scn: str, tmp_path, n: int, extra: list[str],
     return [json.loads(o) for o, _ in outs]
 
 
+def one_process(amr_sim: str, scn: str, extra: list[str]) -> dict:
+    p = subprocess.run([amr_sim, "run", "--scenario", scn, "--lcm-url", "none"] + extra,
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode in (0, 2), p.stderr
+    return json.loads(p.stdout)
+
+
+def _robot(r: dict) -> dict:
+    return {k: v for k, v in r.items() if k != "plan_ms"}
+
+
+def assert_as_one_process(many: list[dict], one: dict) -> None:
+    """Each process's robot is one process's robot, every summary field but wall time (the
+    final pose bit for bit as printed), and the drops of all processes are one process's."""
+    for rid, s in enumerate(many):
+        assert _robot(s["robots"][0]) == _robot(one["robots"][rid]), rid
+        assert s["ticks"] == one["ticks"], rid
+    for key in ("peer_messages_dropped", "peer_messages_received"):
+        assert sum(s[key] for s in many) == one[key], key
+
+
 def test_ten_robots_as_ten_processes(amr_sim: str, tmp_path) -> None:
     """fleet_warehouse_10 as ten processes over LCM on loopback, in lock-step on the simulated
-    time: no collision (the TRUTH logs), no peer timed out, every TRAJ a robot sent reached the
-    nine others; the same with 10 % of the STATEs dropped on receipt. Arrival is not asserted:
-    with moving aside the processes can decide differently from one run to the next (the
-    period a peer's TRAJ or STATE reaches a robot), and about one run in six deadlocks until
-    --max-time (docs/fleet.md, issue 19); one process always arrives (test_fleet_tools.py)."""
+    time: every robot arrives, each drives bit for bit as in one process (issue 19: about one
+    run in six deadlocked, since a STATE or TRAJ could reach a robot a period later than in
+    one process), no collision (the TRUTH logs), no peer timed out, every TRAJ a robot sent
+    reached the nine others; the same with 10 % of the STATEs dropped, which drops the same
+    STATEs as one process with that --peer-drop and --fault-seed."""
     scn = os.path.join(SCN, "fleet_warehouse_10.yaml")
-    many = run_processes(amr_sim, scn, tmp_path, 10, ["--max-time", "120"], ok=(0, 2))
+    many = run_processes(amr_sim, scn, tmp_path, 10, ["--max-time", "120"])
     tracks: dict[int, list] = {}
     for rid, s in enumerate(many):
         assert s["peer_timeouts"] == 0 and s["peer_messages_rejected"] == 0
-        assert s["robots"][0]["driven_collision_free"], rid
+        assert s["robots"][0]["state"] == "arrived" and s["robots"][0]["driven_collision_free"], rid
         tracks.update({k: v for k, v in truth_tracks(str(tmp_path / f"p{rid}.lcm")).items() if k == rid})
     assert min_separation(tracks) >= 0.30
+    assert_as_one_process(many, one_process(amr_sim, scn, ["--max-time", "120"]))
     # a robot keeps each TRAJ of a peer once: every trajectory the nine others built
     built = [s["robots"][0]["trajectories"] for s in many]
     for rid, s in enumerate(many):
         assert s["peer_trajs_received"] == sum(built) - built[rid], rid
-    dropped = run_processes(amr_sim, scn, tmp_path, 10, ["--peer-drop", "0.1", "--max-time", "120"],
-                            ok=(0, 2))
+    drop = ["--peer-drop", "0.1", "--fault-seed", "3", "--max-time", "120"]
+    dropped = run_processes(amr_sim, scn, tmp_path, 10, drop)
     assert sum(s["peer_messages_dropped"] for s in dropped) > 0
     tracks = {}
     for rid, s in enumerate(dropped):
-        assert s["robots"][0]["driven_collision_free"], rid
+        assert s["robots"][0]["state"] == "arrived" and s["robots"][0]["driven_collision_free"], rid
         tracks.update({k: v for k, v in truth_tracks(str(tmp_path / f"p{rid}.lcm")).items() if k == rid})
     assert len(tracks) == 10
     assert min_separation(tracks) >= 0.30
+    assert_as_one_process(dropped, one_process(amr_sim, scn, drop))
+
+
+@pytest.mark.parametrize("name", ["case_b", "fleet_door_cross", "fleet_corridor_swap", "fleet_parked_goal"])
+def test_processes_with_drops_and_parked_robots_equal_one_process(amr_sim: str, tmp_path, name: str) -> None:
+    """One process per robot with --peer-drop 0.3 (robots parked early, arrived short or aside,
+    missions ending while peers are still under way: the settle's final STATE at rest is the
+    one delivered): every robot's summary is one process's with the same drops."""
+    scn = os.path.join(SCN, f"{name}.yaml")
+    extra = ["--peer-drop", "0.3", "--fault-seed", "7", "--max-time", "120"]
+    one = one_process(amr_sim, scn, extra)
+    many = run_processes(amr_sim, scn, tmp_path, len(one["robots"]), extra, ok=(0, 2))
+    assert one["peer_messages_dropped"] > 0
+    assert_as_one_process(many, one)
 
 
 def test_channel_names_are_exact(amr_sim: str, tmp_path) -> None:
     """A STATE on AMR00/STATE or AMR+1/STATE is nobody's (issue 18: it was taken as robot 0's),
-    and a BYE that is not the robot's last STATE is not its BYE (any bytes ended the lock-step):
+    and a BYE that is not the robot's last TICK is not its BYE (any bytes ended the lock-step):
     rejected and counted, and Case B as two processes drives bit for bit as in one process."""
     lcm, state_t = _lcm()
     url = f"udpm://239.255.76.67:{random.randint(8600, 8699)}?ttl=0"
@@ -253,10 +291,29 @@ def injector(url: str, stop: threading.Event, sent: list[int], ready: threading.
         if not (abs(s.x - 4.5) < 1e-6 and abs(s.y - 6.5) < 1e-6):  # not one of ours
             true1.append(s)
 
+    ticks: list = []
+
+    def on_tick(channel: str, data: bytes) -> None:
+        try:
+            head = state_t.decode(data)
+            s = state_t.decode(data[len(head.encode()):])
+        except ValueError:
+            return
+        if not (abs(s.x - 4.5) < 1e-6 and abs(s.y - 6.5) < 1e-6):  # not one of ours
+            ticks.append((head, s))
+
     lc.subscribe("AMR1/STATE", on_state)
+    lc.subscribe("AMR1/TICK", on_tick)
     period_us = 200_000
     while not stop.is_set():
         lc.handle_timeout(2)
+        if ticks:  # the same forgeries on the lock-step's TICK (the tick and the one after)
+            head, last = ticks[-1]
+            for dt in (0, period_us):
+                h, fake = state_t.decode(head.encode()), state_t.decode(last.encode())
+                h.utime += dt
+                fake.utime, fake.x, fake.y, fake.v, fake.mission_state = h.utime, 4.5, 6.5, 0.0, 3
+                lc.publish("AMR1/TICK", h.encode() + fake.encode())
         if true1:
             last = true1[-1]
             for dt in (0, period_us):
@@ -268,7 +325,8 @@ def injector(url: str, stop: threading.Event, sent: list[int], ready: threading.
                 lc.publish("AMR1/STATE", old[-1].encode())
             sent[0] += 3
         for _ in range(20):  # the flood
-            for ch in ("AMR0/STATE", "AMR1/STATE", "AMR0/TRAJ", "AMR1/TRAJ", "AMR1/BYE"):
+            for ch in ("AMR0/STATE", "AMR1/STATE", "AMR0/TICK", "AMR1/TICK", "AMR0/TRAJ", "AMR1/TRAJ",
+                       "AMR1/BYE"):
                 lc.publish(ch, b"\xde\xad" * 8)
         sent[0] += 100
         ready.set()
