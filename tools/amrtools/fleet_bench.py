@@ -18,8 +18,15 @@ motors' limit. One more row runs fleet_warehouse_10 as ten processes at
 5 Hz of wall time (--realtime) and counts the periods that ran late and the
 STATEs lost (lock-step waits that timed out).
 
-Not here: a centralised reference planner (the robots do not yet plan
-around each other, so there is no decentralised plan to price).
+Against a centralised reference (tools/amrtools/fleet_central.py, whose text says exactly
+how it plans and what it ignores): per scenario, prioritised space-time planning with full
+knowledge in one process, several priority orders, the best reported with its order; every
+plan checked independently (map at the clearance, separation at and between periods). The
+price of decentralisation is ours (the one-process run) divided by the reference, for the
+makespan and the sum of arrival times; the reference is optimistic (no accelerations, no
+turning, no tracking, no margins, no delays), so the price is an upper estimate of what a
+real centralised planner would save, except for the reference's lattice headings (up to
+11 % slower, stated there).
 
 Run: make bench-fleet (or python -m amrtools.fleet_bench, or amr-fleet-bench)
 """
@@ -37,7 +44,7 @@ from typing import Sequence
 
 import yaml
 
-from amrtools import amrlog, amrmap, refpath, sim
+from amrtools import amrlog, amrmap, fleet_central, refpath, sim
 from amrtools.paths import REPO, REPORTS, write_output
 
 SCN_DIR = os.path.join(REPO, "maps", "scenarios")
@@ -206,7 +213,65 @@ def fmt_s(v: float) -> str:
     return "-" if math.isinf(v) else f"{v:.1f}"
 
 
-def report(runs: Sequence[Run]) -> str:
+def ratio(ours: float, ref: float) -> str:
+    return "-" if math.isinf(ours) or math.isinf(ref) or ref <= 0 else f"{ours / ref:.2f}"
+
+
+def central_section(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult]) -> list[str]:
+    """The reference's section: the best order per scenario against our one-process run, then every order."""
+    if not central:
+        return []
+    lines = [
+        "## Against a centralised reference: the price of decentralisation",
+        "",
+        "The reference (tools/amrtools/fleet_central.py, `amr-fleet-central`) plans the robots one after "
+        "another in a priority order, each by a space-time search around the exact future motions of "
+        "the robots before it (prioritised planning with full knowledge, in one process), on a lattice "
+        f"of {fleet_central.H * 100:.2f} cm (v_max Ts / 3) in steps of Ts = {fleet_central.TS} s, "
+        f"at most v_max Ts = {fleet_central.STEP:.2f} m a step (v_max = {fleet_central.V_MAX} m/s), "
+        "waiting allowed, the required separation kept at and between steps, each robot parked at its "
+        "goal for ever once it arrives (a robot whose goal a robot before it holds stops beside it, at "
+        "the separation). It is optimistic: no accelerations, no turning in place, no tracking, no "
+        "margins beyond the separation, no delays (it knows everything at t = 0); only its lattice "
+        "headings make it slower than a continuous plan, by up to 11 %. Price = ours (one process) / "
+        "reference. Lower bound: each robot alone on its exact shortest path (refpath) at v_max "
+        "(not given where two robots share a goal). Every plan below passed the independent check "
+        "(map at the clearance with refpath.check_path, separation of every pair at and between steps, "
+        "steps within v_max Ts), or says NO.",
+        "",
+        "| scenario | robots | best order | reference makespan s | reference sum of arrivals s | "
+        "ours makespan s | ours sum s | price: makespan | price: sum | lower bound makespan / sum s | "
+        "orders with a plan | reference wall s |",
+        "|" + "---|" * 12,
+    ]
+    for res in central:
+        ours = next((r for r in runs if r.scenario == res.problem.name and r.mode == "one process"), None)
+        best = res.best
+        om = ours.makespan if ours else math.inf
+        osum = ours.sum_arrival if ours else math.inf
+        rm = best.makespan if best else math.inf
+        rs = best.sum_arrival if best else math.inf
+        lb = ("-" if res.lower_makespan is None else
+              f"{res.lower_makespan:.1f} / {res.lower_sum:.1f}")
+        lines.append(
+            f"| {res.problem.name} | {len(res.problem.robots)} | "
+            f"{best.name + ': ' + ' '.join(map(str, best.order)) if best else 'none'} | {fmt_s(rm)} | {fmt_s(rs)} | "
+            f"{fmt_s(om)} | {fmt_s(osum)} | {ratio(om, rm)} | {ratio(osum, rs)} | {lb} | "
+            f"{sum(o.ok for o in res.orders)} of {len(res.orders)} | {res.seconds:.1f} |")
+    lines += [
+        "",
+        "Every order tried (\"beside\": robots that stopped beside a goal a robot before them holds):",
+        "",
+        "| scenario | order | makespan s | sum of arrivals s | robots beside a held goal | checked |",
+        "|---|---|---|---|---|---|",
+    ]
+    for res in central:
+        lines += fleet_central.order_rows(res)
+    lines.append("")
+    return lines
+
+
+def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] = ()) -> str:
     """The Markdown report."""
     ok = [r for r in runs if r.arrived + r.short == r.robots and r.robot_collisions == 0 and
           r.map_collisions == 0]
@@ -249,6 +314,7 @@ def report(runs: Sequence[Run]) -> str:
         "  can differ (a TRAJ lost on the bus is sent again only with the next heartbeat).",
         "",
     ]
+    lines += central_section(runs, central)
     return "\n".join(lines)
 
 
@@ -259,6 +325,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenario", action="append", metavar="NAME",
                     help="a scenario of maps/scenarios (repeatable; default: the fleet scenarios and case_b)")
     ap.add_argument("--no-realtime", action="store_true", help="skip the 5 Hz run (about 70 s)")
+    ap.add_argument("--no-central", action="store_true",
+                    help="skip the centralised reference (fleet_central, about 2 min)")
     ap.add_argument("--out", default=os.path.join(REPORTS, "fleet_bench.md"),
                     help="the report (default docs/reports/fleet_bench.md; '-' for stdout)")
     a = ap.parse_args(argv)
@@ -278,8 +346,17 @@ def main(argv: list[str] | None = None) -> int:
                               file=sys.stderr)
             if not a.no_realtime and "fleet_warehouse_10" in names:
                 runs.append(run_scenario(amr_sim, "fleet_warehouse_10", True, 0.0, work, realtime=True))
-        text = report(runs)
-    except (FleetBenchError, sim.SimError, ValueError, OSError, subprocess.TimeoutExpired) as e:
+        central: list[fleet_central.CentralResult] = []
+        if not a.no_central:
+            for n in names:
+                central.append(fleet_central.solve(fleet_central.load_problem(os.path.join(SCN_DIR, n + ".yaml"))))
+                best = central[-1].best
+                print(f"{n}: centralised reference: makespan "
+                      f"{fleet_central.fmt_s(best.makespan if best else None)} s "
+                      f"({central[-1].seconds:.0f} s)", file=sys.stderr)
+        text = report(runs, central)
+    except (FleetBenchError, fleet_central.CentralError, sim.SimError, ValueError, OSError,
+            subprocess.TimeoutExpired) as e:
         print(f"amr-fleet-bench: {e}", file=sys.stderr)
         return 1
     write_output(a.out, text)

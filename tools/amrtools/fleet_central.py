@@ -750,7 +750,7 @@ def main(argv: list[str] | None = None) -> int:
                                   "plans": [{"id": p.id, "beside": p.beside, "path": p.path.round(6).tolist()}
                                             for p in best.plans] if best else None}))
             else:
-                print("| scenario | order | makespan s | sum of arrivals s | beside a held goal | checked |")
+                print("| scenario | order | makespan s | sum of arrivals s | robots beside a held goal | checked |")
                 print("|---|---|---|---|---|---|")
                 print("\n".join(order_rows(res)))
                 print(f"best: {best.name if best else 'none'}; lower bound makespan {fmt_s(res.lower_makespan)} s, "
