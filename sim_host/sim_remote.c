@@ -394,7 +394,12 @@ bool sim_remote_sync(sim_world_t *w, sim_robot_t *me, uint64_t t_us, bool me_und
     for (uint32_t i = 0; i < w->n; ++i) {
         sim_robot_t *r = &w->robot[i];
         const sim_tick_t *k = r->local ? NULL : tick_for(r, t_us);
-        if (k != NULL) hand_over(me, r, k, dropped[i]);
+        /* only a TICK in step, or the last of a robot that ended: an
+         * absent robot's TICK from ticks behind would reach the peer guard
+         * as news (its clock is its own), at a place the robot has since
+         * left; not handed over, the robot stays stale, grown by v_max
+         * times the time since its last TICK in step, until it is back */
+        if (k != NULL && (k->tick_us == t_us || r->ended)) hand_over(me, r, k, dropped[i]);
     }
     return true;
 }
