@@ -8,7 +8,7 @@ robots that arrived at their goal, arrived beside it (short of it, or
 aside: a parked peer holds the goal; two robots of case_b share one), the
 times robots moved aside for a peer, robots still under way when the run's --max-time (300 s) ended it
 (a deadlock or a livelock); collisions robot-robot (two robots' true
-positions closer than 2 x clearance at one time) and robot-map (a true
+positions closer than the required separation, 2 x max(clearance, L/2), at one time) and robot-map (a true
 driven segment within the clearance of an occupied cell, refpath.check_path
 on the TRUTH log, independent of amr_sim's own check); the minimum
 separation; the makespan (the last arrival) and the sum of the arrival
@@ -301,17 +301,17 @@ def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] =
             f"{'yes' if r.within_limits else 'no'} | {r.wall_s:.2f} |")
     lines += [
         "",
-        "- A dropped STATE in one process is gone: the robot keeps its distance from the peer's last",
-        "  accepted pose grown by how far it could have driven since (docs/fleet.md, \"Late, lost and",
-        "  false messages\"). In lock-step (one process per robot) the others wait for it and its",
-        "  sender sends it again every 50 ms, unless the sender has already gone a period on; then the",
-        "  older STATE stands in, grown the same way. So drops slow a fleet down, they do not bring",
-        "  the robots closer than the required separation.",
+        "- A dropped STATE (`--peer-drop`, drawn on receipt) is gone: the robot keeps its distance",
+        "  from the peer's last accepted pose grown by how far it could have driven since",
+        "  (docs/fleet.md, \"Late, lost and false messages\"). So drops slow a fleet down; they do not",
+        "  bring the robots closer than the required separation.",
         "- Moving aside (docs/fleet.md) is what gets the corridor swap through (the robot of lower",
         "  priority waits in the passing bay) and a parked robot off another's goal.",
-        "- Runs as one process per robot are in lock-step on the simulated time but not always bit for",
-        "  bit the one-process runs once robots move aside: which period a peer's TRAJ reaches a robot",
-        "  can differ (a TRAJ lost on the bus is sent again only with the next heartbeat).",
+        "- One process per robot runs in lock-step on the simulated time: each process waits for the",
+        "  others' TICK of the period before and the TRAJ it names, and draws the drops as one process",
+        "  does, so its rows equal the one-process rows (the same arrivals, times and drops; only the",
+        "  wall time differs). `amr-lockstep-check` (amrtools.lockstep_check) counts that over repeated",
+        "  runs.",
         "",
     ]
     lines += central_section(runs, central)
