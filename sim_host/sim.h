@@ -80,6 +80,7 @@ typedef struct {
     bool have_seen;
     bool ended;              /* its process said BYE: not waited for any more */
     bool absent;             /* missed a --peer-timeout: not waited for until back in step */
+    uint32_t timeouts;       /* --peer-timeouts it caused (SIM_PEER_REJOINS at most rejoin on a new TICK) */
 } sim_robot_t;
 
 typedef struct {

@@ -130,6 +130,8 @@ static bool same_tick(const sim_tick_t *a, const sim_tick_t *b)
            p->mission_state == q->mission_state;
 }
 
+#define SIM_PEER_REJOINS 3u
+
 /* Keeps TICK k of r (newest first, SIM_RX_TICKS of them); false when it
  * contradicts the TICK of that time already kept (a second stream). */
 static bool keep_tick(sim_robot_t *r, const sim_tick_t *k)
@@ -138,7 +140,10 @@ static bool keep_tick(sim_robot_t *r, const sim_tick_t *k)
     while (at < n && r->rx[at].tick_us > k->tick_us) ++at;
     if (at < n && r->rx[at].tick_us == k->tick_us) return same_tick(&r->rx[at], k);
     if (at == SIM_RX_TICKS) return true; /* older than every one kept */
-    if (at == 0) r->absent = false;      /* a new TICK: it is back, waited for again */
+    /* a new TICK: it is back, waited for again; a robot that has made the
+     * wait run out SIM_PEER_REJOINS times (one that keeps falling behind)
+     * is waited for again only once it is in step (peers_ready) */
+    if (at == 0 && r->timeouts < SIM_PEER_REJOINS) r->absent = false;
     n = n < SIM_RX_TICKS ? n + 1u : SIM_RX_TICKS;
     memmove(&r->rx[at + 1u], &r->rx[at], (n - 1u - at) * sizeof *k);
     r->rx[at] = *k;
@@ -268,7 +273,10 @@ static void mark_absent(sim_world_t *w, uint64_t t_us)
     w->peer_timeouts++;
     for (uint32_t i = 0; i < w->n; ++i) {
         sim_robot_t *r = &w->robot[i];
-        if (!r->local && !r->ended && !peer_in_step(r, t_us)) r->absent = true;
+        if (!r->local && !r->ended && !peer_in_step(r, t_us)) {
+            r->absent = true;
+            r->timeouts++;
+        }
     }
 }
 

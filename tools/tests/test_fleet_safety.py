@@ -373,3 +373,59 @@ def test_injection_parked_fake_past_utimes_flood(amr_sim: str, tmp_path) -> None
             assert rid == 0 and math.dist(end1[1:], goal) <= 0.02, (r, end1)
         elif not r["arrived_aside"]:
             assert r["final_error"] <= 0.02, r
+
+
+def lagging_peer(url: str, stop: threading.Event, in_step: int, lag: int) -> None:
+    """A robot 1 that answers robot 0's TICKs in step for in_step ticks, standing at its
+    start under way, then falls silent for 1.5 s (robot 0's --peer-timeout 1 runs out) and
+    from then on answers each TICK of robot 0 with one of its own lag ticks behind."""
+    import time
+    lcm, state_t = _lcm()
+    lc = lcm.LCM(url)
+    seen: list[int] = []
+    lc.subscribe("AMR0/TICK", lambda ch, data: seen.append(state_t.decode(data).utime))
+    answered = 0
+    silent_until = None
+    while not stop.is_set():
+        lc.handle_timeout(5)
+        while seen and not stop.is_set():
+            t = seen.pop(0)
+            if answered == in_step and silent_until is None:
+                silent_until = time.monotonic() + 1.5
+            if silent_until is not None and time.monotonic() < silent_until:
+                continue
+            k = t - (lag * 200_000 if answered >= in_step else 0)
+            if k < 0:
+                continue
+            s = state_t()
+            s.utime, s.x, s.y, s.theta, s.v, s.mission_state, s.traj_seq = k, 5.8, 2.5, 0.0, 0.0, 2, 0
+            lc.publish("AMR1/TICK", s.encode() + s.encode())
+            answered += 1
+
+
+def test_lagging_peer_is_stale_not_news(amr_sim: str) -> None:
+    """Issue 18/19: an absent robot's TICKs from ticks behind were handed to the peer guard as
+    news (each its own clock), at a place the robot had since left, and each new one made
+    robot 0 wait a --peer-timeout again (one a tick). Now only a TICK in step is handed over:
+    robot 1 stays stale (grown by v_max times its age) from the tick it fell behind; and
+    after three timeouts it is waited for only when it is back in step. --realtime: robot 0
+    runs at 5 Hz, so the lagging TICKs arrive while it runs."""
+    url = f"udpm://239.255.76.67:{random.randint(8800, 8899)}?ttl=0"
+    stop = threading.Event()
+    t = threading.Thread(target=lagging_peer, args=(url, stop, 20, 10), daemon=True)
+    t.start()
+    try:
+        p = subprocess.run([amr_sim, "run", "--scenario", os.path.join(SCN, "case_b.yaml"), "--robot", "0",
+                            "--lcm-url", url, "--peer-timeout", "1", "--max-time", "10", "--realtime"],
+                           capture_output=True, text=True, timeout=300)
+    finally:
+        stop.set()
+        t.join(timeout=10)
+    assert p.returncode in (0, 2), p.stderr
+    s = json.loads(p.stdout)
+    r = s["robots"][0]
+    # a peer that keeps falling behind is waited for three times, then only when in step
+    assert s["peer_timeouts"] == 3, s["peer_timeouts"]
+    # from about tick 20 on, robot 1 was never in step again: stale every period
+    assert r["peer_stale_periods"] >= s["ticks"] - 25, (r["peer_stale_periods"], s["ticks"])
+    assert r["driven_collision_free"]
