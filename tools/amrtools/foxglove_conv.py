@@ -357,9 +357,18 @@ class Converter:
 
     def __init__(self, world: World | None) -> None:
         self.world = world
+        self.initial = world.gmap.occ.copy() if world is not None else None
         self.next_event = 0
         self.map_sent = False
         self.latched: dict[str, Message] = {}
+
+    def reset_map(self) -> None:
+        """Back to the map as its file has it (a new run): the next message sends it again and
+        the scenario's events apply anew."""
+        if self.world is not None and self.initial is not None:
+            self.world.gmap.occ = self.initial.copy()
+            self.next_event = 0
+            self.map_sent = False
 
     def _out(self, topic: str, proto: ProtoMessage, t_ns: int) -> Message:
         m = Message(topic, proto_schema(type(proto)), "protobuf", proto.SerializeToString(), t_ns, t_ns)

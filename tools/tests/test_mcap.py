@@ -1,0 +1,269 @@
+"""amr-log2mcap and amr-foxglove (issue 20): LCM logs of the real amr_sim (Case A, Case B, the
+dynamic door) become MCAP files that the mcap reader opens, every channel with a schema; per
+LCM channel C (type) the MCAP topics are
+
+    C (every type)          -> /C (JSON, schema amr_msgs.<type>)
+    C (state_t: STATE, ..)  -> /C/tf (foxglove.FrameTransform), /C/pose (foxglove.PoseInFrame)
+    C (path_t, traj_t)      -> /C/scene (foxglove.SceneUpdate)
+    C (event_t)             -> /C/log (foxglove.Log)
+    (the map)               -> /map (foxglove.Grid), one + one per scenario event
+
+each with as many messages as the LCM channel has, log times monotone, and every message
+decodes with its schema to the LCM values. The live bridge serves the same topics over the
+Foxglove WebSocket protocol to a client (websockets) while the recorded messages of a log are
+published on a private LCM multicast port."""
+from __future__ import annotations
+
+import base64
+import json
+import math
+import os
+import struct
+import subprocess
+import sys
+import threading
+import time
+from collections import Counter, defaultdict
+from typing import Any
+
+import lcm
+import numpy as np
+import pytest
+from google.protobuf.descriptor_pb2 import FileDescriptorSet
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
+from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+from websockets.sync.client import connect
+
+from amrtools import amr_log2mcap, amrlog, amrmap
+from amrtools.paths import REPO
+
+MAPS = os.path.join(REPO, "maps")
+CASE_A = ["--map", os.path.join(MAPS, "case_a.yaml"), "--start", "0.75,7.5", "--goal", "4.7,3.0"]
+SCENARIOS = os.path.join(MAPS, "scenarios")
+DERIVED = {"state_t": ("/tf", "/pose"), "path_t": ("/scene",), "traj_t": ("/scene",),
+           "event_t": ("/log",)}
+JSON_TYPES = {"integer": int, "number": (int, float), "boolean": bool, "string": str}
+
+
+# --------------------------------------------------------------------------- fixtures
+
+
+def _sim_log(amr_sim: str, out: str, args: list[str]) -> str:
+    p = subprocess.run([amr_sim, "run", *args, "--lcm-url", "none", "--log", out],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def runs(amr_sim: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[str, str, list[str]]]:
+    """name -> (LCM log, MCAP file, the map option given)."""
+    d = tmp_path_factory.mktemp("mcap")
+    cases = {"a": (CASE_A, ["--map", CASE_A[1]]),
+             "b": (["--scenario", os.path.join(SCENARIOS, "case_b.yaml")],
+                   ["--scenario", os.path.join(SCENARIOS, "case_b.yaml")]),
+             "door": (["--scenario", os.path.join(SCENARIOS, "dynamic_door.yaml")],
+                      ["--scenario", os.path.join(SCENARIOS, "dynamic_door.yaml")])}
+    out = {}
+    for name, (sim_args, map_args) in cases.items():
+        log = _sim_log(amr_sim, str(d / f"{name}.lcm"), sim_args)
+        mcap_path = str(d / f"{name}.mcap")
+        assert amr_log2mcap.main([log, "-o", mcap_path, *map_args]) == 0
+        out[name] = (log, mcap_path, map_args)
+    return out
+
+
+def read_mcap(path: str) -> tuple[Any, list[tuple[Any, Any, Any, Any]]]:
+    """The summary and (schema, channel, message, decoded) of every message, in log-time order;
+    protobuf decoded by mcap-protobuf-support, JSON by json."""
+    with open(path, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        out = []
+        for schema, channel, message in reader.iter_messages(log_time_order=False):
+            if channel.message_encoding == "json":
+                decoded = json.loads(message.data)
+            else:
+                decoded = DecoderFactory().decoder_for(channel.message_encoding, schema)(message.data)
+            out.append((schema, channel, message, decoded))
+    return summary, out
+
+
+def by_topic(msgs: list) -> dict[str, list]:
+    out: dict[str, list] = defaultdict(list)
+    for rec in msgs:
+        out[rec[1].topic].append(rec)
+    return out
+
+
+def schema_of(decoded: Any) -> str:
+    """The protobuf full name of a decoded message (the decoder builds its own classes)."""
+    return type(decoded).DESCRIPTOR.full_name
+
+
+def yaw(q: Any) -> float:
+    return 2.0 * math.atan2(q.z, q.w)
+
+
+def same_angle(a: float, b: float) -> bool:
+    return abs(math.remainder(a - b, 2 * math.pi)) < 1e-6
+
+
+# --------------------------------------------------------------------------- the file
+
+
+@pytest.mark.parametrize("name", ["a", "b"])
+def test_opens_and_every_channel_has_a_schema(runs, name: str) -> None:
+    summary, msgs = read_mcap(runs[name][1])
+    assert summary.statistics.message_count == len(msgs) > 0
+    for ch in summary.channels.values():
+        assert ch.schema_id in summary.schemas, ch.topic
+        schema = summary.schemas[ch.schema_id]
+        if ch.message_encoding == "protobuf":
+            assert schema.encoding == "protobuf" and schema.name.startswith("foxglove.")
+            fds = FileDescriptorSet.FromString(schema.data)
+            assert any(f.package == "foxglove" for f in fds.file)
+        else:
+            assert (ch.message_encoding, schema.encoding) == ("json", "jsonschema")
+            js = json.loads(schema.data)
+            assert schema.name == js["title"] == ch.metadata["lcm_type"]
+
+
+@pytest.mark.parametrize("name", ["a", "b", "door"])
+def test_counts_per_lcm_channel(runs, name: str) -> None:
+    log = amrlog.load(runs[name][0])
+    summary, msgs = read_mcap(runs[name][1])
+    counts = Counter(ch.topic for _s, ch, _m, _d in msgs)
+    want: Counter = Counter()
+    for channel, n in log.channel_counts.items():
+        for suffix in ("",) + DERIVED.get(log.channel_types[channel], ()):
+            want["/" + channel + suffix] = n
+    assert {t: n for t, n in counts.items() if t != "/map"} == dict(want)
+    robots = {amrlog.split_channel(c)[0] for c in log.channel_counts}
+    assert robots == ({"AMR0", "AMR1"} if name == "b" else {"AMR0"})
+    for ch in summary.channels.values():
+        if ch.topic != "/map":
+            assert ch.topic.startswith("/" + ch.metadata["lcm_channel"])
+
+
+@pytest.mark.parametrize("name", ["a", "b"])
+def test_log_times_monotone_and_from_utime(runs, name: str) -> None:
+    _summary, msgs = read_mcap(runs[name][1])
+    for topic, recs in by_topic(msgs).items():
+        times = [m.log_time for _s, _c, m, _d in recs]
+        assert times == sorted(times), topic
+        assert all(m.publish_time == m.log_time for _s, _c, m, _d in recs)
+        if not topic.startswith("/map") and topic.count("/") == 2:  # the JSON topics
+            assert [d["utime"] * 1000 for _s, _c, _m, d in recs] == times, topic
+
+
+def check_json(schema: Any, decoded: dict, msg: Any) -> None:
+    """The JSON message has the schema's fields and types, and the LCM message's values."""
+    js = json.loads(schema.data)
+    assert list(decoded) == list(js["properties"]) == list(msg.__slots__)
+    for field, spec in js["properties"].items():
+        value = decoded[field]
+        if spec["type"] == "array":
+            assert isinstance(value, list) and len(value) == spec["maxItems"]
+            assert all(isinstance(v, JSON_TYPES[spec["items"]["type"]]) for v in value)
+            assert value == list(getattr(msg, field)), field
+        else:
+            assert isinstance(value, JSON_TYPES[spec["type"]]), field
+            assert value == getattr(msg, field), field
+
+
+@pytest.mark.parametrize("name", ["a", "b"])
+def test_messages_decode_to_the_lcm_values(runs, name: str) -> None:
+    log = amrlog.load(runs[name][0])
+    _summary, msgs = read_mcap(runs[name][1])
+    topics = by_topic(msgs)
+    for channel in log.channels():
+        recs = log.channel_records(channel)
+        raw = topics["/" + channel]
+        for rec, (schema, _c, _m, decoded) in zip(recs, raw, strict=True):
+            check_json(schema, decoded, rec.msg)
+        kind = log.channel_types[channel]
+        robot, topic = amrlog.split_channel(channel)
+        if kind == "state_t":
+            child = f"{robot}/base_link" + ("" if topic == "STATE" else "_" + topic.lower())
+            for rec, tf, pose in zip(recs, topics[f"/{channel}/tf"], topics[f"/{channel}/pose"],
+                                     strict=True):
+                t, p, s = tf[3], pose[3], rec.msg
+                assert (schema_of(t), schema_of(p)) == ("foxglove.FrameTransform", "foxglove.PoseInFrame")
+                assert (t.parent_frame_id, t.child_frame_id, p.frame_id) == ("map", child, "map")
+                assert (t.translation.x, t.translation.y) == (s.x, s.y)
+                assert (p.pose.position.x, p.pose.position.y) == (s.x, s.y)
+                assert same_angle(yaw(t.rotation), s.theta) and same_angle(yaw(p.pose.orientation), s.theta)
+                assert t.timestamp.ToNanoseconds() == s.utime * 1000
+        elif kind in ("path_t", "traj_t"):
+            for rec, scene in zip(recs, topics[f"/{channel}/scene"], strict=True):
+                upd = scene[3]
+                assert schema_of(upd) == "foxglove.SceneUpdate" and len(upd.entities) == 1
+                ent = upd.entities[0]
+                assert (ent.id, ent.frame_id) == (channel, "map")
+                pts = [(q.x, q.y) for q in ent.lines[0].points]
+                n = rec.msg.n_points
+                assert pts == list(zip(rec.msg.x[:n], rec.msg.y[:n])) and n >= 2
+        elif kind == "event_t":
+            for rec, entry in zip(recs, topics[f"/{channel}/log"], strict=True):
+                assert schema_of(entry[3]) == "foxglove.Log"
+                assert entry[3].name == robot and rec.msg.detail in entry[3].message
+    if "AMR0/WHEEL_CMD" in log.channel_counts:  # the plotted fields, spelt out
+        first = topics["/AMR0/WHEEL_CMD"][10][3]
+        cmd = log.channel_records("AMR0/WHEEL_CMD")[10].msg
+        assert (first["v_r"], first["v_l"], first["tau_r"], first["tau_l"], first["v"], first["w"]) == \
+            (cmd.v_r, cmd.v_l, cmd.tau_r, cmd.tau_l, cmd.v, cmd.w)
+
+
+def grids(path: str) -> list[tuple[int, Any]]:
+    _summary, msgs = read_mcap(path)
+    out = [(m.log_time, d) for _s, c, m, d in msgs if c.topic == "/map"]
+    assert all(schema_of(g) == "foxglove.Grid" for _t, g in out)
+    return out
+
+
+def occ_of(g: Any) -> np.ndarray:
+    return np.frombuffer(g.data, dtype=np.uint8).reshape(-1, g.row_stride) == 100
+
+
+def test_grid_is_the_map(runs) -> None:
+    gs = grids(runs["a"][1])
+    assert len(gs) == 1 and gs[0][0] == 0
+    g = gs[0][1]
+    m = amrmap.load_map(CASE_A[1])
+    assert g.frame_id == "map" and g.column_count == m.occ.shape[1] and g.cell_stride == 1
+    assert (g.cell_size.x, g.pose.position.x, g.pose.position.y) == pytest.approx(
+        (m.resolution, m.origin[0], m.origin[1]))
+    assert np.array_equal(occ_of(g), m.occ)
+
+
+def test_dynamic_scenario_updates_the_grid(runs) -> None:
+    gs = grids(runs["door"][1])
+    assert len(gs) == 2 and [t for t, _g in gs] == [0, 4_000_000_000]
+    before, after = occ_of(gs[0][1]), occ_of(gs[1][1])
+    new = np.argwhere(after & ~before)
+    assert not np.any(before & ~after) and len(new) > 0
+    # the door [1.6, 5.6, 2.4, 5.8] lies on cell edges (0.05 m cells, origin 0): exactly
+    # columns 32..47 and rows 112..115 overlap its interior, as amr_sim fills them
+    m = amrmap.load_map(CASE_A[1])
+    assert m.resolution == pytest.approx(0.05) and m.origin == pytest.approx((0.0, 0.0))
+    door = np.zeros_like(before)
+    door[112:116, 32:48] = True
+    assert np.array_equal(after, before | door)
+
+
+def test_errors_are_one_line(runs, tmp_path) -> None:
+    log = runs["a"][0]
+    cases = [[str(tmp_path / "missing.lcm"), "-o", str(tmp_path / "x.mcap")],
+             [log, "-o", "/dev/full"],
+             [log, "-o", str(tmp_path / "no_dir" / "x.mcap")],
+             [log, "-o", str(tmp_path / "x.mcap"), "--scenario", str(tmp_path / "none.yaml")],
+             [log, "-o", str(tmp_path / "x.mcap"), "--map", str(tmp_path / "none.yaml")]]
+    for args in cases:
+        p = subprocess.run([sys.executable, "-m", "amrtools.amr_log2mcap", *args],
+                           capture_output=True, text=True, timeout=60)
+        assert p.returncode == 1 and p.stdout == "", (args, p.stdout)
+        assert len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr, p.stderr
+        assert p.stderr.startswith("amr_log2mcap: error: ")
