@@ -32,6 +32,7 @@ import pytest
 from google.protobuf.descriptor_pb2 import FileDescriptorSet
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+from foxglove_schemas_protobuf.Grid_pb2 import Grid
 from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from websockets.sync.client import connect
@@ -267,3 +268,154 @@ def test_errors_are_one_line(runs, tmp_path) -> None:
         assert p.returncode == 1 and p.stdout == "", (args, p.stdout)
         assert len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr, p.stderr
         assert p.stderr.startswith("amr_log2mcap: error: ")
+
+
+# --------------------------------------------------------------------------- the live bridge
+
+# foxglove-sdk's server speaks the Foxglove WebSocket protocol under the subprotocol name
+# foxglove.sdk.v1 (the protocol of foxglove.websocket.v1, renamed) and answers HTTP 400 to a
+# client that offers foxglove.websocket.v1 only; this client offers both, as recent
+# Foxglove apps do, and the server picks foxglove.sdk.v1.
+WS_PROTOCOLS = ["foxglove.sdk.v1", "foxglove.websocket.v1"]
+WANTED = ("/map", "/AMR0/PATH/scene", "/AMR0/STATE/pose", "/AMR0/STATE/tf", "/AMR0/WHEEL_CMD")
+
+
+def lcm_url() -> str:
+    """A multicast port of this test run's own: the loopback group amr_sim uses, ttl 0."""
+    return f"udpm://239.255.76.67:{20000 + os.getpid() % 20000}?ttl=0"
+
+
+def replay(url: str, log_path: str, stop: threading.Event) -> None:
+    """Publish the log's events on url, again and again, until stop is set."""
+    lc = lcm.LCM(url)
+    log = lcm.EventLog(log_path, "r")
+    events = [(ev.channel, ev.data) for ev in log]
+    log.close()
+    while not stop.is_set():
+        for channel, data in events:
+            lc.publish(channel, data)
+            time.sleep(0.0005)
+        stop.wait(0.2)
+
+
+def receive(uri: str, deadline: float, wanted: tuple[str, ...] = WANTED
+            ) -> tuple[dict, dict[str, dict], dict[str, list[bytes]]]:
+    """Speak the Foxglove WebSocket protocol: serverInfo, advertise, subscribe, messageData.
+    Returns serverInfo, the advertised channels by topic and the payloads of the wanted topics."""
+    got: dict[str, list[bytes]] = defaultdict(list)
+    channels: dict[str, dict] = {}
+    subs: dict[int, str] = {}
+    with connect(uri, subprotocols=WS_PROTOCOLS, open_timeout=10) as ws:
+        assert ws.subprotocol in WS_PROTOCOLS
+        info = json.loads(ws.recv(timeout=10))
+        assert info["op"] == "serverInfo"
+        while time.monotonic() < deadline and not all(got.get(t) for t in wanted):
+            try:
+                frame = ws.recv(timeout=max(0.1, deadline - time.monotonic()))
+            except TimeoutError:
+                break
+            if isinstance(frame, str):
+                op = json.loads(frame)
+                if op["op"] != "advertise":
+                    continue
+                new = []
+                for ch in op["channels"]:
+                    channels[ch["topic"]] = ch
+                    if ch["topic"] in wanted and ch["topic"] not in subs.values():
+                        sid = len(subs) + 1
+                        subs[sid] = ch["topic"]
+                        new.append({"id": sid, "channelId": ch["id"]})
+                if new:
+                    ws.send(json.dumps({"op": "subscribe", "subscriptions": new}))
+            elif frame[0] == 0x01:  # messageData: opcode, u32 subscription, u64 time, payload
+                sid, _t = struct.unpack_from("<IQ", frame, 1)
+                got[subs[sid]].append(bytes(frame[13:]))
+    return info, channels, got
+
+
+def start_bridge(url: str, map_args: list[str]) -> tuple[subprocess.Popen, str]:
+    """amr_foxglove on a free port; its process and ws:// address."""
+    bridge = subprocess.Popen([sys.executable, "-m", "amrtools.amr_foxglove", "--lcm-url", url,
+                               "--port", "0", *map_args, "--latch-period", "0.5"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    line = bridge.stdout.readline() if bridge.stdout else ""
+    if "serving ws://127.0.0.1:" not in line:
+        bridge.kill()
+        pytest.fail(f"amr_foxglove did not start: {line!r} {bridge.communicate()[1]}")
+    return bridge, line.split("serving ")[1].split()[0]
+
+
+def stop_bridge(bridge: subprocess.Popen) -> str:
+    """SIGTERM, then its stderr; it must exit 0."""
+    bridge.terminate()
+    try:
+        _out, err = bridge.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        bridge.kill()
+        _out, err = bridge.communicate()
+    assert bridge.returncode == 0, err
+    return err
+
+
+def test_bridge_serves_the_topics_live(runs) -> None:
+    """Recorded messages of Case A, published again: each topic arrives with the log's values."""
+    log_path = runs["a"][0]
+    url = lcm_url()
+    bridge, uri = start_bridge(url, ["--map", CASE_A[1]])
+    stop = threading.Event()
+    pub = threading.Thread(target=replay, args=(url, log_path, stop), daemon=True)
+    try:
+        pub.start()
+        _info, channels, got = receive(uri, time.monotonic() + 30)
+    finally:
+        stop.set()
+        pub.join(timeout=10)
+        err = stop_bridge(bridge)
+    assert {t: bool(got.get(t)) for t in WANTED} == {t: True for t in WANTED}, (sorted(channels), err)
+    assert channels["/map"]["schemaName"] == "foxglove.Grid" and channels["/map"]["encoding"] == "protobuf"
+    FileDescriptorSet.FromString(base64.b64decode(channels["/map"]["schema"]))
+    assert channels["/AMR0/WHEEL_CMD"]["schemaEncoding"] == "jsonschema"
+    log = amrlog.load(log_path)
+    g = Grid.FromString(got["/map"][0])
+    assert np.array_equal(occ_of(g), amrmap.load_map(CASE_A[1]).occ)
+    path = log.channel_records("AMR0/PATH")[-1].msg
+    ent = SceneUpdate.FromString(got["/AMR0/PATH/scene"][0]).entities[0]
+    assert [(q.x, q.y) for q in ent.lines[0].points] == list(zip(path.x[:path.n_points], path.y[:path.n_points]))
+    xy = {(r.msg.x, r.msg.y) for r in log.channel_records("AMR0/STATE")}
+    for data in got["/AMR0/STATE/pose"]:
+        p = PoseInFrame.FromString(data)
+        assert (p.pose.position.x, p.pose.position.y) in xy and p.frame_id == "map"
+    cmds = {r.msg.utime: r.msg for r in log.channel_records("AMR0/WHEEL_CMD")}
+    for data in got["/AMR0/WHEEL_CMD"]:
+        d = json.loads(data)
+        c = cmds[d["utime"]]
+        assert (d["v_r"], d["v_l"], d["tau_r"], d["tau_l"]) == (c.v_r, c.v_l, c.tau_r, c.tau_l)
+
+
+def test_bridge_beside_a_live_amr_sim(amr_sim: str) -> None:
+    """amr_sim drives Case A in real time for 4 s on a private LCM port: the client, which
+    connects after the plan was published, still gets the map and the path (sent again every
+    0.5 s), and the poses and wheel commands as they come."""
+    url = lcm_url()
+    bridge, uri = start_bridge(url, ["--map", CASE_A[1]])
+    sim = subprocess.Popen([amr_sim, "run", *CASE_A, "--realtime", "--max-time", "4", "--lcm-url", url],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        _info, channels, got = receive(uri, time.monotonic() + 30)
+    finally:
+        try:
+            sim.communicate(timeout=60)
+        finally:
+            err = stop_bridge(bridge)
+    assert {t: bool(got.get(t)) for t in WANTED} == {t: True for t in WANTED}, (sorted(channels), err)
+    ent = SceneUpdate.FromString(got["/AMR0/PATH/scene"][-1]).entities[0]
+    first = ent.lines[0].points[0]
+    assert (first.x, first.y) == pytest.approx((0.75, 7.5), abs=1e-6)
+    m = amrmap.load_map(CASE_A[1])
+    x0, y0, x1, y1 = m.bounds()
+    for data in got["/AMR0/STATE/pose"]:
+        p = PoseInFrame.FromString(data).pose.position
+        assert x0 <= p.x <= x1 and y0 <= p.y <= y1
+    for data in got["/AMR0/WHEEL_CMD"]:
+        assert set(json.loads(data)) == {"utime", "v_r", "v_l", "tau_r", "tau_l", "v", "w", "force",
+                                         "torque", "acc_lin", "acc_ang"}
