@@ -170,6 +170,8 @@ demo: build
 	  print("  success %s, planned %.3f m, driven %.3f m, final error %.4f m, max cross-track %.4f m, %.1f s" % \
 	  (d["success"], d["planned_length"], d["driven_length"], d["final_error"], d["max_cross_track"], d["duration_s"]))'
 	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_a.lcm --map maps/case_a.yaml --out out/demo
+	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_log2mcap out/demo/case_a.lcm -o out/demo/case_a.mcap --map maps/case_a.yaml >/dev/null
+	@echo "  out/demo/case_a.mcap: open it in Foxglove (Open local file), then Layout -> Import from file: tools/foxglove/amr_layout.json"
 	@echo
 	@echo "Case B, both robots at once (maps/scenarios/case_b.yaml, docs/fleet.md):"
 	@$(AMR_SIM) run --scenario maps/scenarios/case_b.yaml --polish --lcm-url none --log out/demo/case_b.lcm > out/demo/case_b_run.json

@@ -62,7 +62,8 @@ def _sim_log(amr_sim: str, out: str, args: list[str]) -> str:
 def runs(amr_sim: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[str, str, list[str]]]:
     """name -> (LCM log, MCAP file, the map option given)."""
     d = tmp_path_factory.mktemp("mcap")
-    cases = {"a": (CASE_A, ["--map", CASE_A[1]]),
+    # --polish, as make demo runs it: the log then has CONVERGENCE too
+    cases = {"a": (CASE_A + ["--polish"], ["--map", CASE_A[1]]),
              "b": (["--scenario", os.path.join(SCENARIOS, "case_b.yaml")],
                    ["--scenario", os.path.join(SCENARIOS, "case_b.yaml")]),
              "door": (["--scenario", os.path.join(SCENARIOS, "dynamic_door.yaml")],
@@ -144,6 +145,8 @@ def test_counts_per_lcm_channel(runs, name: str) -> None:
     assert {t: n for t, n in counts.items() if t != "/map"} == dict(want)
     robots = {amrlog.split_channel(c)[0] for c in log.channel_counts}
     assert robots == ({"AMR0", "AMR1"} if name == "b" else {"AMR0"})
+    if name == "a":
+        assert log.channel_counts["AMR0/CONVERGENCE"] > 0
     for ch in summary.channels.values():
         if ch.topic != "/map":
             assert ch.topic.startswith("/" + ch.metadata["lcm_channel"])
@@ -419,3 +422,44 @@ def test_bridge_beside_a_live_amr_sim(amr_sim: str) -> None:
     for data in got["/AMR0/WHEEL_CMD"]:
         assert set(json.loads(data)) == {"utime", "v_r", "v_l", "tau_r", "tau_l", "v", "w", "force",
                                          "torque", "acc_lin", "acc_ang"}
+
+
+# --------------------------------------------------------------------------- the layout
+
+LAYOUT = os.path.join(REPO, "tools", "foxglove", "amr_layout.json")
+
+
+def layout_panels(node: Any) -> list[str]:
+    """The panel ids of a layout tree (mosaic: strings, or {first, second, direction})."""
+    if isinstance(node, str):
+        return [node]
+    return layout_panels(node["first"]) + layout_panels(node["second"])
+
+
+def test_layout_names_topics_the_converter_writes(runs) -> None:
+    with open(LAYOUT, encoding="utf-8") as f:
+        layout = json.load(f)
+    panels = layout_panels(layout["layout"])
+    assert sorted(panels) == sorted(layout["configById"]) and len(set(panels)) == len(panels)
+    kinds = {p.split("!")[0] for p in panels}
+    assert {"3D", "Plot"} <= kinds
+    topics: set[str] = set()
+    for name in ("a", "b"):
+        topics |= {c.topic for c in read_mcap(runs[name][1])[0].channels.values()}
+    cfg = layout["configById"]
+    referenced = set(cfg["3D!amr"]["topics"])
+    assert {"/map", "/AMR0/PATH/scene", "/AMR0/TRAJ/scene", "/AMR0/STATE/pose"} <= referenced
+    fields = set(amrlog.import_msgs().wheel_cmd_t.__slots__)
+    plotted = set()
+    for pid, c in cfg.items():
+        if pid.startswith("Plot!"):
+            for series in c["paths"]:
+                topic, _, field = series["value"].rpartition(".")
+                referenced.add(topic)
+                assert field in fields, series
+                plotted.add(field)
+        elif pid.startswith("Log!"):
+            referenced.add(c["topicToRender"])
+    assert referenced <= topics, sorted(referenced - topics)
+    # Figs. 7-10: wheel speeds, platform V and omega, force and torque, wheel torques
+    assert plotted == {"v_r", "v_l", "v", "w", "force", "torque", "tau_r", "tau_l"}
