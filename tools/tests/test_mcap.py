@@ -18,6 +18,8 @@ import base64
 import json
 import math
 import os
+import resource
+import signal
 import struct
 import subprocess
 import sys
@@ -273,6 +275,28 @@ def test_errors_are_one_line(runs, tmp_path) -> None:
         assert p.stderr.startswith("amr_log2mcap: error: ")
 
 
+def _small_files() -> None:
+    """preexec_fn: files may not grow beyond 4096 bytes; write fails (EFBIG), no signal."""
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="no /dev/full")
+def test_write_failures_are_reported(runs, tmp_path) -> None:
+    """stdout on /dev/full, and an MCAP over a file-size limit: exit 1, one line (outputs.py)."""
+    cmd = [sys.executable, "-m", "amrtools.amr_log2mcap", runs["a"][0]]
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([*cmd, "-o", str(tmp_path / "a.mcap")], stdout=full,
+                           stderr=subprocess.PIPE, text=True, timeout=60)
+    assert p.returncode == 1 and p.stderr.strip() == \
+        "amr_log2mcap: write to stdout: No space left on device"
+    big = tmp_path / "b.mcap"
+    p = subprocess.run([*cmd, "-o", str(big)], capture_output=True, text=True, timeout=60,
+                       preexec_fn=_small_files)
+    assert p.returncode == 1 and p.stderr.strip() == \
+        f"amr_log2mcap: error: -o: write to {big}: File too large", p.stderr
+
+
 # --------------------------------------------------------------------------- the live bridge
 
 # foxglove-sdk's server speaks the Foxglove WebSocket protocol under the subprotocol name
@@ -463,3 +487,22 @@ def test_layout_names_topics_the_converter_writes(runs) -> None:
     assert referenced <= topics, sorted(referenced - topics)
     # Figs. 7-10: wheel speeds, platform V and omega, force and torque, wheel torques
     assert plotted == {"v_r", "v_l", "v", "w", "force", "torque", "tau_r", "tau_l"}
+
+
+def test_bridge_errors_are_one_line(tmp_path) -> None:
+    """A map that is not there, a port that is taken, a bad LCM URL: exit 1, one line."""
+    import socket
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        cases = [["--map", str(tmp_path / "none.yaml")],
+                 ["--lcm-url", lcm_url(), "--port", str(port)],
+                 ["--lcm-url", "nosuchprovider://x", "--port", "0"],
+                 ["--port", "70000"]]
+        for args in cases:
+            p = subprocess.run([sys.executable, "-m", "amrtools.amr_foxglove", *args],
+                               capture_output=True, text=True, timeout=60)
+            assert p.returncode == 1, (args, p.stderr)
+            lines = [ln for ln in p.stderr.splitlines() if ln.startswith("amr_foxglove: error: ")]
+            assert len(lines) == 1 and "Traceback" not in p.stderr, (args, p.stderr)
