@@ -57,7 +57,7 @@ EXPECTED_TYPES = ("path_t", "convergence_t", "wheel_cmd_t", "state_t", "event_t"
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
 #: event_t.IDLE .. FAULTED, for printing mission_state / event.state.
 MISSION_STATES = {0: "IDLE", 1: "PLAN", 2: "TRACK", 3: "ARRIVED", 4: "FAULTED"}
-EVENT_KINDS = {1: "STATE_CHANGE", 2: "FAULT", 3: "REPLAN"}
+EVENT_KINDS = {1: "STATE_CHANGE", 2: "FAULT", 3: "REPLAN", 4: "PEER_REJECTED"}
 EVENT_STATE_CHANGE = 1
 STATE_PLAN = 1
 TERMINAL_STATES = (3, 4)  # ARRIVED, FAULTED

@@ -65,7 +65,6 @@ FREE = 0
 #: amr_sim's tolerance when it applies a timed event (sim_host/sim.c apply_events)
 EVENT_EPS_S = 1e-4
 LOG_LEVELS = {1: Log.Level.INFO, 2: Log.Level.ERROR, 3: Log.Level.WARNING, 4: Log.Level.WARNING}
-EVENT_KINDS = {1: "STATE_CHANGE", 2: "FAULT", 3: "REPLAN", 4: "PEER_REJECTED"}
 #: line colours (r, g, b) per robot number, cycled
 PALETTE = ((0.13, 0.70, 0.25), (0.90, 0.35, 0.10), (0.20, 0.45, 0.95), (0.80, 0.20, 0.75),
            (0.95, 0.75, 0.10), (0.10, 0.75, 0.80))
@@ -320,7 +319,7 @@ def pose_msg(msg: Any, t_ns: int) -> PoseInFrame:
 def log_msg(robot: str, msg: Any, t_ns: int) -> Log:
     kind = int(msg.kind)
     state = amrlog.MISSION_STATES.get(int(msg.state), str(int(msg.state)))
-    text = f"{EVENT_KINDS.get(kind, str(kind))} -> {state}: {msg.detail}"
+    text = f"{amrlog.EVENT_KINDS.get(kind, str(kind))} -> {state}: {msg.detail}"
     if int(msg.code):
         text += f" (code {int(msg.code)})"
     return Log(timestamp=stamp(t_ns), level=LOG_LEVELS.get(kind, Log.Level.UNKNOWN), message=text,
