@@ -26,7 +26,9 @@ import tempfile
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from amrtools import amrlog, amrmap, refpath, sim
+from matplotlib.patches import Patch
+
+from amrtools import amrlog, amrmap, refpath, report_plots, sim
 from amrtools.paths import REPO as ROOT, REPORTS, write_output
 
 # (row name, --fault specs, other amr_sim run arguments)
@@ -302,8 +304,61 @@ DESIGN = """\
 """
 
 
+SECTION_COLOURS = ("tab:blue", "tab:orange", "tab:gray")
+
+
+def plot(sections: Sequence[tuple[str, Sequence[Row]]], out: str) -> str:
+    """Every row's max final error and max cross-track (mm), one bar each, the sections in
+    their own colour; a row with a collision (sim or ref) is drawn red and says how many, a
+    row where not every run arrived is hatched. Writes img/robustness_faults.png beside OUT;
+    returns its Markdown image line ('' for stdout)."""
+    names: list[str] = []
+    cols: list[str] = []
+    rows: list[Row] = []
+    for (_, rs), c in zip(sections, SECTION_COLOURS):
+        for r in rs:
+            names.append(r.fault)
+            cols.append(c)
+            rows.append(r)
+    n = len(rows)
+    fig, axes = report_plots.new_figure(7.5, 1.2 + 0.16 * max(n, 1), 1, 2, sharey=True)
+    y = list(range(n))
+    bad = [r.collisions_sim + r.collisions_ref > 0 for r in rows]
+    for ax, key, label in ((axes[0], "max_final_error", "max final error (mm)"),
+                           (axes[1], "max_cross_track", "max cross-track (mm)")):
+        vals = [1e3 * getattr(r, key) for r in rows]
+        # a run that did not arrive may end metres away: the axis is the arrived rows'
+        # (at least 1 mm), a longer bar is cut there and says its length
+        fits = [v for v, r in zip(vals, rows) if r.arrived == r.runs]
+        top = 1.15 * max(max(fits, default=1.0), 1.0)
+        shown = [min(v, top) for v in vals]
+        ax.barh(y, shown, color=["tab:red" if b else c for b, c in zip(bad, cols)], height=0.7)
+        for i, r in enumerate(rows):
+            note = []
+            if r.arrived < r.runs:
+                ax.barh(i, shown[i], color="none", edgecolor="k", hatch="////", height=0.7, lw=0)
+                note.append(f"{r.runs - r.arrived} not arrived")
+            if vals[i] > top:
+                note.append(f"{vals[i]:.0f} mm")
+            if bad[i]:
+                note.append(f"{max(r.collisions_sim, r.collisions_ref)} colliding")
+            if note:
+                ax.text(min(shown[i], 0.3 * top), i, " " + ", ".join(note), va="center",
+                        fontsize=7, color="k", bbox={"fc": "white", "ec": "none", "pad": 0.5})
+        ax.set_xlim(0, top)
+        ax.set_xlabel(label)
+        ax.grid(axis="y", visible=False)
+    axes[0].set_yticks(y, names, fontsize=7)
+    axes[0].set_ylim(n - 0.5, -0.5)
+    handles = [Patch(color=c, label=t) for (t, _), c in zip(sections, SECTION_COLOURS)]
+    handles.append(Patch(color="tab:red", label="a run broke the clearance"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=2, fontsize=7)
+    fig.suptitle("Case A under plant faults: worst run of each row")
+    return report_plots.save(fig, out, "faults", "max final error and cross-track per fault row")
+
+
 def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: float,
-             command: str, gains: Sequence[Row] = ()) -> str:
+             command: str, gains: Sequence[Row] = (), image: str = "") -> str:
     out = [
         "# Robustness under plant faults",
         "",
@@ -328,6 +383,8 @@ def markdown(rows: Sequence[Row], more: Sequence[Row], seeds: int, tolerance: fl
         "`--pose-filter`; by default the injected delay and the Kalman weight of the "
         "injected noise, see below).",
         "",
+        *([image, "", "The worst run of every row below (a red bar: a run broke the clearance; "
+           "hatched: not every run arrived).", ""] if image else []),
         "## Each fault alone",
         "",
         *table(rows),
@@ -378,7 +435,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     cmd = ("make robustness" if a.seeds == 20 else
            ".venv/bin/python -m amrtools.robustness"
            f" --seeds {a.seeds}")
-    text = markdown(rows, more, a.seeds, a.tolerance, cmd, gains)
+    image = plot([("each fault alone", rows), ("without the compensation, together", more),
+                  ("at another tracker gain", gains)], a.out)
+    text = markdown(rows, more, a.seeds, a.tolerance, cmd, gains, image)
     write_output(a.out, text)
     return 0
 
