@@ -39,12 +39,14 @@ import random
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Sequence
 
+import numpy as np
 import yaml
+from matplotlib.colors import ListedColormap
 
-from amrtools import amrlog, amrmap, fleet_central, refpath, sim
+from amrtools import amrlog, amrmap, fleet_central, refpath, report_plots, sim
 from amrtools.paths import REPO, REPORTS, write_output
 
 SCN_DIR = os.path.join(REPO, "maps", "scenarios")
@@ -119,6 +121,8 @@ class Run:
     late_periods: int
     within_limits: bool
     wall_s: float
+    #: robot id -> [(utime, x, y), ...]: the TRUTH poses (kept for the trajectory plot)
+    tracks: dict[int, list[tuple[int, float, float]]] = field(default_factory=dict, repr=False)
 
 
 def collision_pairs(tracks: dict[int, list[tuple[int, float, float]]], required: float) -> int:
@@ -206,7 +210,7 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
         timeouts=sum(s["peer_timeouts"] for s in summaries),
         late_periods=sum(s["late_periods"] for s in summaries),
         within_limits=all(r["peak_wheel_speed"] <= MOTOR_LIMIT + 1e-6 for r in robots),
-        wall_s=wall)
+        wall_s=wall, tracks=tracks)
 
 
 def fmt_s(v: float) -> str:
@@ -217,8 +221,10 @@ def ratio(ours: float, ref: float) -> str:
     return "-" if math.isinf(ours) or math.isinf(ref) or ref <= 0 else f"{ours / ref:.2f}"
 
 
-def central_section(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult]) -> list[str]:
-    """The reference's section: the best order per scenario against our one-process run, then every order."""
+def central_section(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult],
+                    image: str = "") -> list[str]:
+    """The reference's section: the best order per scenario against our one-process run (and
+    IMAGE, its plot, after that table), then every order."""
     if not central:
         return []
     lines = [
@@ -258,6 +264,8 @@ def central_section(runs: Sequence[Run], central: Sequence[fleet_central.Central
             f"{best.name + ': ' + ' '.join(map(str, best.order)) if best else 'none'} | {fmt_s(rm)} | {fmt_s(rs)} | "
             f"{fmt_s(om)} | {fmt_s(osum)} | {ratio(om, rm)} | {ratio(osum, rs)} | {lb} | "
             f"{sum(o.ok for o in res.orders)} of {len(res.orders)} | {res.seconds:.1f} |")
+    if image:
+        lines += ["", image]
     lines += [
         "",
         "Every order tried (\"beside\": robots that stopped beside a goal a robot before them holds):",
@@ -271,7 +279,89 @@ def central_section(runs: Sequence[Run], central: Sequence[fleet_central.Central
     return lines
 
 
-def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] = ()) -> str:
+def plot_times(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult], out: str) -> str:
+    """Per scenario the makespan and the sum of arrivals: ours in one process (without and with
+    10 % dropped) beside the centralised reference's best order, and the lower bound (each
+    robot alone on its shortest path) as a tick. img/fleet_bench_times.png beside OUT; returns
+    its Markdown image line ('' for stdout or without the reference)."""
+    if not central:
+        return ""
+    names = [res.problem.name for res in central]
+    fig, axes = report_plots.new_figure(8.0, 3.4, 1, 2)
+    x = np.arange(len(names))
+    w = 0.27
+
+    def ours(name: str, mode: str, key: str) -> float:
+        r = next((r for r in runs if r.scenario == name and r.mode == mode), None)
+        v = getattr(r, key) if r else math.inf
+        return v if math.isfinite(v) else math.nan
+
+    for ax, key, title in ((axes[0], "makespan", "makespan (s)"),
+                           (axes[1], "sum_arrival", "sum of arrival times (s)")):
+        ref = [getattr(res.best, key) if res.best else math.nan for res in central]
+        a = [ours(n, "one process", key) for n in names]
+        b = [ours(n, "one process, 10% dropped", key) for n in names]
+        ax.bar(x - w, a, w, label="ours, one process", color="tab:blue")
+        ax.bar(x, b, w, label="ours, 10 % of the STATEs dropped", color="tab:cyan")
+        ax.bar(x + w, ref, w, label="centralised reference (best order)", color="tab:gray")
+        lb = [(res.lower_makespan if key == "makespan" else res.lower_sum) for res in central]
+        xs = [xi + w for xi, v in zip(x, lb) if v is not None]
+        ax.scatter(xs, [v for v in lb if v is not None], marker="_", s=300, color="k", zorder=3,
+                   label="lower bound: each alone at v_max")
+        for xi, o, r in zip(x, a, ref):
+            if math.isfinite(o) and math.isfinite(r) and r > 0:
+                ax.text(xi - w, o, f"{o / r:.2f}x", ha="center", va="bottom", fontsize=7)
+        ax.set_xticks(x, [n.replace("fleet_", "") for n in names], rotation=20, fontsize=7)
+        ax.set_title(title)
+        ax.grid(axis="x", visible=False)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize=7)
+    fig.suptitle("Decentralised (ours) against the centralised reference; over the blue bars: "
+                 "ours / reference")
+    return report_plots.save(fig, out, "times", "makespan and sum of arrivals per scenario, ours "
+                             "against the centralised reference")
+
+
+def plot_tracks(run: Run, out: str) -> str:
+    """The robots' true driven paths (TRUTH) of one run on its map, start (square) and goal
+    (star) of each. img/fleet_bench_tracks_SCENARIO.png beside OUT; its Markdown image line."""
+    path = os.path.join(SCN_DIR, run.scenario + ".yaml")
+    with open(path, encoding="utf-8") as f:
+        scn = yaml.safe_load(f)
+    gmap = amrmap.load_map(os.path.join(SCN_DIR, scn["map"]))
+    x0, y0, x1, y1 = gmap.bounds()
+    h = 5.0
+    fig, ax = report_plots.new_figure(min(10.0, 1.6 + h * (x1 - x0) / (y1 - y0)), h)
+    ax.imshow(gmap.occ.astype(np.uint8), origin="lower", extent=(x0, x1, y0, y1),
+              cmap=ListedColormap(["white", "0.25"]), vmin=0, vmax=1, interpolation="nearest")
+    robots = {int(r["id"]): r for r in scn["robots"]}
+    for i, rid in enumerate(sorted(run.tracks)):
+        tr = run.tracks[rid]
+        c = f"C{i % 10}"
+        ax.plot([p[1] for p in tr], [p[2] for p in tr], color=c, lw=1.2, label=f"robot {rid}")
+        if rid in robots:
+            sx, sy = robots[rid]["start"]
+            gx, gy = robots[rid]["goal"]
+            ax.plot([sx], [sy], "s", color=c, ms=5)
+            ax.plot([gx], [gy], "*", color=c, ms=9, mec="k", mew=0.4)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.grid(False)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    ax.set_title(f"{run.scenario}, {run.mode}: true driven paths (TRUTH), start square, goal star; "
+                 f"makespan {fmt_s(run.makespan)} s")
+    return report_plots.save(fig, out, f"tracks_{run.scenario}",
+                             f"true driven paths of {run.scenario}")
+
+
+TRACKS_SCENARIO = "fleet_warehouse_10"
+
+
+def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] = (),
+           out: str = "-", tracks_of: str = TRACKS_SCENARIO) -> str:
     """The Markdown report."""
     ok = [r for r in runs if r.arrived + r.short == r.robots and r.robot_collisions == 0 and
           r.map_collisions == 0]
@@ -292,6 +382,9 @@ def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] =
         "lock-step timeouts | late periods | wheel commands within limits | wall s |",
         "|" + "---|" * 19,
     ]
+    one = next((r for r in runs if r.scenario == tracks_of and r.mode == "one process"
+                and r.tracks), None)
+    tracks = plot_tracks(one, out) if one is not None else ""
     for r in runs:
         lines.append(
             f"| {r.scenario} | {r.mode} | {r.robots} | {r.arrived} | {r.short} | {r.asides} | {r.under_way} | "
@@ -314,7 +407,9 @@ def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] =
         "  runs.",
         "",
     ]
-    lines += central_section(runs, central)
+    if tracks:
+        lines += [tracks, ""]
+    lines += central_section(runs, central, plot_times(runs, central, out))
     return "\n".join(lines)
 
 
@@ -327,6 +422,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-realtime", action="store_true", help="skip the 5 Hz run (about 70 s)")
     ap.add_argument("--no-central", action="store_true",
                     help="skip the centralised reference (fleet_central, about 2 min)")
+    ap.add_argument("--tracks", default=TRACKS_SCENARIO, metavar="NAME",
+                    help="the scenario whose driven paths (one process) are plotted "
+                         f"(default {TRACKS_SCENARIO})")
     ap.add_argument("--out", default=os.path.join(REPORTS, "fleet_bench.md"),
                     help="the report (default docs/reports/fleet_bench.md; '-' for stdout)")
     a = ap.parse_args(argv)
@@ -354,7 +452,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{n}: centralised reference: makespan "
                       f"{fleet_central.fmt_s(best.makespan if best else None)} s "
                       f"({central[-1].seconds:.0f} s)", file=sys.stderr)
-        text = report(runs, central)
+        text = report(runs, central, a.out, a.tracks)
     except (FleetBenchError, fleet_central.CentralError, sim.SimError, ValueError, OSError,
             subprocess.TimeoutExpired) as e:
         print(f"amr-fleet-bench: {e}", file=sys.stderr)

@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # noqa: E402
 
 DPI = 100
 IMG_DIR = "img"
@@ -92,6 +93,16 @@ def write_png(fig: plt.Figure, path: str) -> None:
     with Image.open(buf) as im:
         pal = im.convert("RGB").quantize(256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
         pal.save(path, format="PNG", optimize=True)
+
+
+def log_axes(ax: Any, x: bool = True, y: bool = True) -> None:
+    """Logarithmic x and/or y with ticks at 1, 2, 5 x 10^k labelled as plain numbers."""
+    for on, axis, setter in ((x, ax.xaxis, ax.set_xscale), (y, ax.yaxis, ax.set_yscale)):
+        if on:
+            setter("log")
+            axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+            axis.set_major_formatter(FormatStrFormatter("%g"))
+            axis.set_minor_formatter(NullFormatter())
 
 
 def ecdf(values: Sequence[float], total: int | None = None) -> tuple[list[float], list[float]]:
