@@ -36,7 +36,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from amrtools import amrmap, sim
+from amrtools import amrmap, report_plots, sim
 from amrtools.paths import REPO, REPORTS
 
 ALGOS = ["default", "astar", "thetastar", "visgraph"]
@@ -260,6 +260,38 @@ def statistics_median(v: Sequence[float]) -> float:
     return quant(v, 0.5) if v else math.nan
 
 
+def plot_movingai(per_map: Sequence[tuple[str, dict[str, AlgoStats]]], totals: dict[str, AlgoStats],
+                  out: str) -> str:
+    """The MovingAI table as plots: the distribution of L/L* of each planner over every entry
+    of every map (ECDF), and each planner's median plan time per map (log). img/REPORT_movingai.png
+    beside OUT; returns its Markdown image line ('' for stdout or without maps)."""
+    if not per_map:
+        return ""
+    fig, axes = report_plots.new_figure(9.0, 3.6, 1, 2, width_ratios=(1.0, 1.4))
+    report_plots.ratio_ecdf(axes[0], [(a, s.ratio, s.run + s.not_run, report_plots.colour(a, i))
+                                      for i, (a, s) in enumerate(totals.items())])
+    axes[0].set_ylabel("fraction of entries with L/L* - 1 at most x")
+    axes[0].set_ylim(0.0, 1.02)
+    axes[0].legend(fontsize=7, loc="lower right")
+    axes[0].set_title("L / L*, every entry of every map")
+    algos = list(totals)
+    w = 0.8 / max(len(algos), 1)
+    for i, a in enumerate(algos):
+        xs = [j + (i - (len(algos) - 1) / 2) * w for j in range(len(per_map))]
+        axes[1].bar(xs, [statistics_median(st[a].ms) if a in st else math.nan for _, st in per_map],
+                    w, color=report_plots.colour(a, i), label=a)
+    report_plots.log_axes(axes[1], x=False)
+    axes[1].set_xticks(range(len(per_map)), [n for n, _ in per_map], rotation=30, ha="right",
+                       fontsize=7)
+    axes[1].set_ylabel("median plan ms")
+    axes[1].set_title("plan time per map")
+    axes[1].grid(axis="x", visible=False)
+    axes[1].legend(fontsize=7)
+    fig.suptitle("MovingAI maps, clearance 0")
+    return report_plots.save(fig, out, "movingai", "L/L* and plan time of the planners on the "
+                             "MovingAI maps")
+
+
 HEAD = ("| map | cells | planner | solved | false \"no path\" | errors | L/L* median | p95 | worst | "
         "longer than A* | collisions (shapely) | median ms | time / visgraph's |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -296,6 +328,7 @@ def bench(argv: Sequence[str] | None) -> int:
     mai_rows, fw_rows, ros_rows, every_rows = [], [], [], []
     musts = []
     totals = {a: AlgoStats() for a in ALGOS}
+    per_map: list[tuple[str, dict[str, AlgoStats]]] = []
     octile_all = {"entries": 0, "agree": 0, "maps": 0}
     for scen in sorted(glob.glob(os.path.join(args.maps, "movingai", "*.scen"))):
         name = os.path.basename(scen).replace("-random-1.scen", "")
@@ -309,6 +342,7 @@ def bench(argv: Sequence[str] | None) -> int:
         chk = Checker(gm, 0.0)
         st, oc = evaluate(read_rows(c_csv), read_paths(c_paths), chk, ALGOS)
         mai_rows += table_rows(name, size, st)
+        per_map.append((name, st))
         octile_all["entries"] += oc["entries"]
         octile_all["agree"] += oc["agree"]
         octile_all["maps"] += 1
@@ -423,7 +457,9 @@ def bench(argv: Sequence[str] | None) -> int:
     lines.append(f"| A* equals the stated octile optimum on every entry | {octile_all['agree']} of "
                  f"{octile_all['entries']} entries ({octile_all['maps']} maps) | "
                  f"{mark(octile_all['agree'] == octile_all['entries'])} |")
+    image = plot_movingai(per_map, totals, args.out)
     lines += ["", "## MovingAI maps (clearance 0)", "", HEAD, *mai_rows, "",
+              *([image, ""] if image else []),
               "## The default planner in the firmware's fixed memory (maps the target takes)", "",
               "`amr_sim bench --memory firmware`: the coarse lattice and the flood, "
               "`AMR_PLAN_MAX_POINTS` path points; a path needing more is an error that names the "

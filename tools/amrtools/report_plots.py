@@ -113,3 +113,24 @@ def ecdf(values: Sequence[float], total: int | None = None) -> tuple[list[float]
     if not xs or n <= 0:
         return [], []
     return xs, [(i + 1) / n for i in range(len(xs))]
+
+
+def ratio_ecdf(ax: Any, series: Sequence[tuple[str, Sequence[float], int, str]],
+               right: float | None = None) -> None:
+    """On AX, for each (label, ratios L/L*, runs, colour) the ECDF of L/L* - 1 over RUNS (a run
+    without a path never counts, so the line ends below 1 by the failures), on a symlog x axis
+    (exact at 0; a ratio below 1, a corner cut within the tolerance, counts as 0), each line
+    flat to the right edge; the label says the share solved."""
+    data = []
+    for label, ratios, n, c in series:
+        xs, ys = ecdf([max(r - 1.0, 0.0) for r in ratios], n)
+        data.append((label, xs, ys, n, c))
+    if right is None:
+        right = max(1e-3, 1.3 * max((d[1][-1] for d in data if d[1]), default=0.0))
+    for label, xs, ys, n, c in data:
+        if n:
+            ax.step([-1.0, 0.0] + xs + [right], [0.0, 0.0] + ys + [ys[-1] if ys else 0.0],
+                    where="post", lw=1.3, color=c, label=f"{label} ({100 * len(xs) / n:.0f} % solved)")
+    ax.set_xscale("symlog", linthresh=1e-4, linscale=0.5)
+    ax.set_xlim(-2e-5, right)
+    ax.set_xlabel("L / L* - 1 (symlog)")

@@ -8,6 +8,7 @@ import os
 import subprocess
 from typing import Sequence
 
+from amrtools import report_plots
 from amrtools.paths import REPO
 from amrtools.peers.harness import PAPER_K, Problem
 from amrtools.peers.runner import TIME_MULTIPLES, Collected, Run, median
@@ -131,6 +132,50 @@ def planner_table(p: Problem, ours: list[Run], baselines: list[Run], peers: list
     return rows, key
 
 
+def plot_planners(problems: Sequence[Problem], plan_runs: dict, out: str) -> str:
+    """Section 2 as anytime curves, one panel per problem: the median over a peer's runs of
+    its best length so far / L* against the time as a multiple of our default planner's median
+    time (log), each of our planners as one point (it returns once). img/REPORT_planners.png
+    beside OUT; returns its Markdown image line ('' for stdout or no problem)."""
+    probs = [p for p in problems if p.name in plan_runs and plan_runs[p.name][0]]
+    if not probs:
+        return ""
+    fig, axes = report_plots.new_figure(3.6 * len(probs) + 0.4, 3.4, 1, len(probs), squeeze=False,
+                                        sharey=True)
+    for ax, p in zip(axes[0], probs):
+        ours, baselines, peers = plan_runs[p.name]
+        base = median([r.ms for r in ours])
+        feas = [r.length for r in ours if r.feasible]
+        pts = [("our default", base, median(feas) if feas else math.inf)]
+        pts += [(r.who, r.ms, r.length if r.feasible else math.inf) for r in baselines]
+        for i, (who, ms, length) in enumerate(pts):
+            if math.isfinite(length) and base > 0:
+                ax.plot([ms / base], [length / p.lstar], "o" if i == 0 else "D", ms=6 if i == 0 else 4,
+                        color=report_plots.colour(who.split()[-1], i), label=who, zorder=3)
+        by: dict[str, list] = {}
+        for r in peers:
+            by.setdefault(r.who, []).append(r)
+        for i, (who, rs) in enumerate(by.items()):
+            end = max(r.ms for r in rs)
+            ts = [t for t in sorted({t for r in rs for t, _ in r.events} | {end}) if t > 0]
+            ys = [median([length_at(r.events, t) for r in rs]) / p.lstar for t in ts]
+            fin = [(t / base, y) for t, y in zip(ts, ys) if math.isfinite(y)]
+            if fin and base > 0:
+                ax.step([f[0] for f in fin], [f[1] for f in fin], where="post", lw=1.2,
+                        color=f"C{(i + 3) % 10}", label=f"{who} (median)")
+        ax.axhline(1.0, color="k", ls=":", lw=0.8)
+        ax.axvline(1.0, color="0.5", ls=":", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_xlabel("time / our default planner's median time")
+        ax.set_title(p.name)
+        ax.legend(fontsize=6.5, loc="upper right")
+    axes[0][0].set_ylabel("best length so far / L*")
+    fig.suptitle("Planners to the optimum: best length against time (a peer's line starts at "
+                 "its first path)")
+    return report_plots.save(fig, out, "planners", "length / L* against time, our planners "
+                             "and the peers")
+
+
 # --------------------------------------------------------------------------
 # The report
 
@@ -243,6 +288,8 @@ def report(a: argparse.Namespace, c: Collected) -> str:
                 rrt_lines.append(f"{who} on {p.name}: " + (
                     f"{x:.0f}x our time" if math.isfinite(x) else
                     f"not within {a.ompl_time:g} s (> {a.ompl_time * 1e3 / key['our_ms']:.0f}x)"))
+    image = plot_planners(problems, plan_runs, getattr(a, "out", "-"))
+    L += [image, ""] if image else []
     L += ["## Summary", ""]
     if headline:
         L.append("- mealpy OriginalFFA / our FA, median time per run on the same cost and budget: "
