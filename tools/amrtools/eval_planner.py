@@ -34,7 +34,7 @@ from typing import Sequence
 
 import numpy as np
 
-from amrtools import amrmap, gen_suite, refpath, sim
+from amrtools import amrmap, gen_suite, refpath, report_plots, sim
 from amrtools.paths import REPO, REPORTS
 
 ENDPOINT_TOL_M = 1e-5          # float32 coordinates carry ~1e-6 m at 10 m
@@ -227,8 +227,44 @@ def source_version() -> str:
     return p.stdout.strip() or "unknown"
 
 
+def plot(runs: list[Run], algos: Sequence[str], kinds: Sequence[str], clearances: Sequence[float],
+         out: str) -> str:
+    """The distribution of L/L* (ECDF over all runs, so failures keep it below 1): one panel
+    per clearance, one line per algorithm, or per map kind when there is one algorithm.
+    x is L/L* - 1 on a symlog axis (exact paths at 0; a path up to 1e-5 m below L*, a corner
+    cut within the tolerance, counts as 0). img/REPORT_ratio.png beside OUT; returns its
+    Markdown image line ('' for stdout)."""
+    labels = [a or "default" for a in algos]
+    by_kind = len(labels) == 1
+    groups = [(k, lambda r, k=k: r.kind == k) for k in kinds] if by_kind else \
+        [(a, lambda r, a=a: r.algo == a) for a in labels]
+    fig, axes = report_plots.new_figure(4.0 * len(clearances) + 0.5, 3.4, 1, len(clearances),
+                                        sharey=True, squeeze=False)
+    series = []
+    for c in clearances:
+        for i, (name, sel) in enumerate(groups):
+            rs = [r for r in runs if r.clearance == c and sel(r)]
+            series.append((c, name, [r.ratio for r in rs if r.status == "ok"], len(rs),
+                           f"C{i % 10}" if by_kind else report_plots.colour(name, i)))
+    right = max(1e-3, 1.3 * max((max(s[2]) - 1.0 for s in series if s[2]), default=0.0))
+    # where every line starts high (most paths within 1e-4 of L*) the y axis shows the tails
+    near = [sum(x <= 1.0 + 1e-4 for x in s[2]) / s[3] for s in series if s[3]]
+    low = math.floor((min(near) - 0.02) * 20) / 20 if near and min(near) > 0.6 else 0.0
+    for ax, c in zip(axes[0], clearances):
+        report_plots.ratio_ecdf(ax, [(name, rs, n, col) for cc, name, rs, n, col in series
+                                     if cc == c], right)
+        ax.set_ylim(low, 1.0 + 0.02 * (1.0 - low))
+        ax.set_title(f"clearance {c:g} m")
+        ax.legend(fontsize=7, loc="best")
+    axes[0][0].set_ylabel("fraction of runs with L/L* - 1 at most x")
+    what = "per map kind" if by_kind else "per algorithm"
+    fig.suptitle(f"{labels[0] if by_kind else 'The planners'}: L / L* {what}, every run "
+                 "(a failure never reaches the line)" + (f"; y from {low:g}" if low else ""))
+    return report_plots.save(fig, out, "ratio", f"distribution of L/L* {what}")
+
+
 def report(runs: list[Run], scenarios: list[dict], args: argparse.Namespace, cmdline: str,
-           wall_s: float) -> str:
+           wall_s: float, image: str = "") -> str:
     """The Markdown report."""
     kinds = [k for k in gen_suite.KINDS if any(s["kind"] == k for s in scenarios)]
     clearances = sorted({float(s["clearance"]) for s in scenarios})
@@ -260,6 +296,10 @@ def report(runs: list[Run], scenarios: list[dict], args: argparse.Namespace, cmd
         "p95 is the linearly interpolated 95th percentile.",
         "",
     ]
+    if image:
+        out += [image, "", "The empirical distribution of L/L* over every run of each line: "
+                "the fraction of runs whose path is at most x above L* (0: the optimum); a run "
+                "without a valid path never counts, so the line ends below 1 by the failures.", ""]
     for algo in args.algo_list:
         label = algo or "default"
         rs = [r for r in runs if r.algo == label]
@@ -356,7 +396,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             if os.path.abspath(args.out).startswith(REPO) else args.out]
     cmdline = ".venv/bin/python " + " ".join(shlex.quote(c) for c in cmd)
     args.amr_sim_shown = cmd[cmd.index("--amr-sim") + 1]
-    text = report(runs, scenarios, args, cmdline, wall)
+    kinds_run = [k for k in gen_suite.KINDS if any(sc["kind"] == k for sc in scenarios)]
+    image = plot(runs, args.algo_list, kinds_run, sorted({float(sc["clearance"]) for sc in scenarios}),
+                 args.out)
+    text = report(runs, scenarios, args, cmdline, wall, image)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     with open(args.out, "w", encoding="utf-8") as f:
         f.write(text)
