@@ -225,6 +225,89 @@ def split_instr(cg: dict | None, evaluations: int) -> tuple[str, ...]:
             per_eval)
 
 
+def plots():
+    """amrtools.report_plots, imported only when the measurements are done: a child's max RSS
+    (wait4) starts at the parent's RSS at the fork on Linux, and matplotlib would add some
+    40 MB to every row's max RSS."""
+    from amrtools import report_plots
+    return report_plots
+
+
+def plot_growth(growth: dict, out: str) -> str:
+    """The growth tables as log-log plots, one column each (the map's cells, the particles, K):
+    the median plan time (and the process time for the maps) above, the instructions of one
+    run under callgrind below (where they were counted). img/REPORT_growth.png beside OUT;
+    returns its Markdown image line."""
+    panels = [("map", "map cells (N x N)", [False]), ("particles", "particles", [False, True]),
+              ("waypoints", "waypoints K", [True])]
+    panels = [p for p in panels if growth.get(p[0])]
+    if not panels:
+        return ""
+    from matplotlib.ticker import NullLocator
+    report_plots = plots()
+    with_cg = any(r.get("cg") for p in panels for r in growth[p[0]])
+    nrows = 2 if with_cg else 1
+    fig, axes = report_plots.new_figure(3.0 * len(panels) + 0.6, 2.3 * nrows + 0.6, nrows,
+                                        len(panels), squeeze=False, sharex="col")
+    for col, (key, xlabel, modes) in enumerate(panels):
+        ax = axes[0][col]
+        for paper in modes:
+            rows = [r for r in growth[key] if key == "map" or r["paper"] == paper]
+            xs = [r["n"] ** 2 if key == "map" else r["n"] for r in rows]
+            c = "tab:red" if paper else "tab:blue"
+            mode = "paper mode" if paper else "default"
+            ax.plot(xs, [r["plan_ms"] for r in rows], "o-", color=c, ms=3, label=f"plan, {mode}")
+            if key == "map":
+                ax.plot(xs, [r["wall_ms"] for r in rows], "o:", color=c, ms=3, label="process")
+            cg = [(x, r["cg"]["total"]) for x, r in zip(xs, rows) if r.get("cg")]
+            if with_cg and cg:
+                axes[1][col].plot([p[0] for p in cg], [p[1] / 1e6 for p in cg], "s-", color=c,
+                                  ms=3, label=mode)
+        ax.set_ylabel("ms (median)")
+        ax.legend(fontsize=7, loc="upper left")
+        for r in range(nrows):
+            report_plots.log_axes(axes[r][col])
+        # the measured sizes as the ticks (N² for the maps)
+        ns = sorted({r["n"] for r in growth[key]})
+        bottom = axes[nrows - 1][col]
+        bottom.xaxis.set_minor_locator(NullLocator())
+        bottom.set_xticks([n * n if key == "map" else n for n in ns],
+                          [f"{n}²" if key == "map" else str(n) for n in ns], fontsize=7)
+        bottom.set_xlabel(xlabel)
+        if with_cg:
+            axes[1][col].set_ylabel("instructions (millions)")
+    fig.suptitle("Growth, HFAMCPSO on the tables' problems: times (a shared machine)"
+                 + (" above, instructions (callgrind, repeatable) below" if with_cg else ""))
+    return report_plots.save(fig, out, "growth", "plan time and instructions against map size, "
+                             "particles and waypoints")
+
+
+def plot_case_a(case_rows: list[dict], out: str) -> str:
+    """Case A per algorithm and mode: the median plan time and, where callgrind ran, the
+    instructions, as horizontal bars. img/REPORT_case_a.png beside OUT; its image line."""
+    if not case_rows:
+        return ""
+    report_plots = plots()
+    with_cg = any(r.get("cg") for r in case_rows)
+    fig, axes = report_plots.new_figure(7.5, 0.9 + 0.22 * len(case_rows), 1, 2 if with_cg else 1,
+                                        sharey=True, squeeze=False)
+    names = [f"{r['algo']} ({'paper' if r['paper'] else 'default'})" for r in case_rows]
+    cols = ["tab:red" if r["paper"] else "tab:blue" for r in case_rows]
+    y = list(range(len(case_rows)))
+    axes[0][0].barh(y, [r["plan_ms"] for r in case_rows], color=cols, height=0.7)
+    axes[0][0].set_xlabel("plan ms (median)")
+    if with_cg:
+        axes[0][1].barh(y, [r["cg"]["total"] / 1e6 if r.get("cg") else 0.0 for r in case_rows],
+                        color=cols, height=0.7)
+        axes[0][1].set_xlabel("instructions, whole process (millions)")
+    axes[0][0].set_yticks(y, names, fontsize=7)
+    axes[0][0].set_ylim(len(y) - 0.5, -0.5)
+    for ax in axes[0]:
+        ax.grid(axis="y", visible=False)
+    fig.suptitle("Case A, every algorithm: blue default pipeline, red paper mode")
+    return report_plots.save(fig, out, "case_a", "plan time and instructions per algorithm on Case A")
+
+
 def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, ws: dict) -> str:
     """The Markdown report."""
     lines = ["# Core performance (generated)", "",
@@ -277,6 +360,9 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
             lines.append(f"- {what}: plan {fmt_ms(r['plan_ms'])} ms, "
                          f"process {fmt_ms(r['wall_ms'])} ms: "
                          f"{'within' if ok else 'not within'} 5 ms / 100 ms")
+    image = plot_case_a(case_rows, args.out)
+    if image:
+        lines += ["", image]
     if ws:
         lines += ["", "## Fixed memory", "",
                   "The planner's built-in memory is sized at build time (amr/config.h); "
@@ -290,6 +376,11 @@ def build_report(args: argparse.Namespace, case_rows: list[dict], growth: dict, 
                   "visibility-graph node), besides the map's bits and its clearance field (one "
                   "byte per cell)."]
     lines += ["", "## Growth", ""]
+    image = plot_growth(growth, args.out)
+    if image:
+        lines += [image, "", "The tables below as plots (log-log): plan time, the process "
+                  "time for the maps, and the instructions (one run under callgrind) where they "
+                  "were counted.", ""]
     ms = growth.get("map")
     if ms:
         lines += [f"Generated square room maps (`rooms_N`: three rooms joined by doors, a desk "

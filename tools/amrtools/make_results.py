@@ -23,9 +23,11 @@ import sys
 import time
 from dataclasses import dataclass, field
 
+import numpy as np
 import yaml
+from matplotlib.lines import Line2D
 
-from amrtools import sim
+from amrtools import report_plots, sim
 from amrtools.paths import REPO as ROOT, REPORTS
 SWARMS = ["pso", "cpso", "mcpso", "fa", "hfamcpso"]
 OPTIONAL = ["ga", "default", "astar", "thetastar", "visgraph"]
@@ -142,9 +144,114 @@ def verdict(paper_best: float, lstar: float, ours_best: float) -> str:
     return "; ".join(words)
 
 
+# --- Convergence (Figs. 6(b), 19(b, c)) ----------------------------------------------------------
+
+#: the scenarios whose problems get convergence curves: the paper's Case A and Case B
+CONVERGENCE_SCENARIOS = ("case_a", "case_b")
+
+
+@dataclass
+class Curves:
+    """Best cost after each iteration of every seed of the paper's five on one problem."""
+
+    problem: str
+    lstar: float
+    histories: dict[str, list[list[float]]]        # algorithm -> one list per seed
+    paper: dict[str, tuple[int, float]]            # algorithm -> the paper's (iteration, length)
+
+
+def convergence(amr_sim: str, scen: str, seeds: int) -> list[Curves]:
+    """`amr_sim plan --paper --history --seed S` of the five on every robot of SCEN, S = 1..seeds
+    (the seeds of the bench: the same runs), one Curves per robot (lstar filled in later)."""
+    with open(scen, encoding="utf-8") as f:
+        doc = yaml.safe_load(f)
+    map_path = os.path.join(os.path.dirname(scen), doc["map"])
+    robots = doc["robots"]
+    out = []
+    for rob in robots:
+        rid = int(rob.get("id", 0))
+        name = doc["name"] if len(robots) == 1 else f"{doc['name']}#{rid}"
+        hist: dict[str, list[list[float]]] = {}
+        for algo in SWARMS:
+            for seed in range(1, seeds + 1):
+                p = sim.run(amr_sim, "plan", [
+                    "--map", map_path, "--start", f"{rob['start'][0]!r},{rob['start'][1]!r}",
+                    "--goal", f"{rob['goal'][0]!r},{rob['goal'][1]!r}",
+                    "--clearance", repr(float(doc.get("clearance", 0.15))), "--algo", algo,
+                    "--paper", "--history", "--seed", str(seed)]).check((0, 2))
+                h = p.json().get("history")
+                if not isinstance(h, list) or not h:
+                    raise sim.SimError(f"amr_sim plan --history ({name}, {algo}, seed {seed}): "
+                                       "no history in its JSON")
+                hist.setdefault(algo, []).append([float(v) for v in h])
+        _, rows = paper_rows(scen, rid)
+        paper = {r["ours"]: (int(r["best_iteration"]), float(r["length"])) for r in rows
+                 if r.get("ours") in SWARMS and "best_iteration" in r}
+        out.append(Curves(name, math.nan, hist, paper))
+    return out
+
+
+def plot_convergence(curves: list[Curves], out: str) -> str:
+    """One panel per problem: per optimizer the best cost after each iteration of its best run
+    (solid) and the median over the seeds (dashed), the paper's best (x at its iteration) and L*.
+    img/REPORT_convergence.png beside OUT; returns its Markdown image line."""
+    if not curves:
+        return ""
+    fig, axes = report_plots.new_figure(3.3 * len(curves) + 0.4, 3.6, 1, len(curves),
+                                        squeeze=False)
+    for ax, cv in zip(axes[0], curves):
+        for algo, hs in cv.histories.items():
+            a = np.array(hs, dtype=float)
+            it = np.arange(1, a.shape[1] + 1)
+            c = report_plots.colour(algo)
+            ax.plot(it, a[int(np.argmin(a[:, -1]))], color=c, lw=1.4, label=algo.upper())
+            ax.plot(it, np.median(a, axis=0), color=c, lw=0.9, ls="--", alpha=0.8)
+            if algo in cv.paper:
+                pi, pl = cv.paper[algo]
+                ax.plot([pi], [pl], "x", color=c, ms=6, mew=1.5)
+        if math.isfinite(cv.lstar):
+            ax.axhline(cv.lstar, color="k", ls=":", lw=1)
+            # below the line, where no cost can be (L* bounds every feasible length)
+            ax.annotate(f"L* = {cv.lstar:.3f} m", (1.0, cv.lstar), xycoords=("axes fraction", "data"),
+                        xytext=(-2, -2), textcoords="offset points", ha="right", va="top",
+                        fontsize=7)
+        report_plots.log_axes(ax, x=False)
+        if math.isfinite(cv.lstar):
+            ax.set_ylim(bottom=0.85 * cv.lstar)
+        ax.set_xlabel("iteration")
+        ax.set_title(cv.problem)
+    axes[0][0].set_ylabel("best cost (m; a colliding path adds its penalty)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    handles += [Line2D([], [], color="k", lw=1.4), Line2D([], [], color="k", lw=0.9, ls="--"),
+                Line2D([], [], color="k", ls="", marker="x", mew=1.5),
+                Line2D([], [], color="k", ls=":", lw=1)]
+    n = len(next(iter(curves[0].histories.values()), []))
+    labels += [f"best run of {n} seeds", "median over the seeds", "the paper's best", "L*"]
+    fig.legend(handles, labels, loc="outside lower center", ncols=9, fontsize=7)
+    fig.suptitle("Convergence in paper mode (50 particles x 100 iterations)")
+    return report_plots.save(fig, out, "convergence", "best cost per iteration of the paper's "
+                             "five optimizers, Case A and Case B")
+
+
+def convergence_section(curves: list[Curves], image: str) -> list[str]:
+    """The Markdown lines of the convergence figure (none without it)."""
+    if not image:
+        return []
+    names = ", ".join(c.problem for c in curves)
+    return ["## Convergence (Figs. 6(b), 19(b, c))", "",
+            f"`amr_sim plan --paper --history --seed S` for the five on {names} (the seeds of "
+            "the tables below, so the same runs): the best cost (the paper-mode cost: length "
+            "plus the penalty of colliding segments and of cells within the clearance, "
+            "docs/equations.md) after each iteration. The solid line is the run with the "
+            "lowest final cost, the dashed one the median over the seeds (it stays high where "
+            "most runs end with a colliding path), x the paper's best length at its best "
+            "iteration; L* the exact optimum of our reconstruction.", "", image, ""]
+
+
 def write_report(problems: list[Problem], algos: list[str], seeds: int, out: str, cmd: str,
-                 elapsed: float, extra: list[str] | None = None) -> None:
-    """docs/reports/results.md; extra: Markdown lines of further sections, appended at the end."""
+                 elapsed: float, extra: list[str] | None = None, figure: list[str] | None = None) -> None:
+    """docs/reports/results.md; extra: Markdown lines of further sections, appended at the end;
+    figure: lines after the overview (the convergence section)."""
     lines = ["# Results: the paper's Tables 3-8 beside our measurements", "",
              f"Generated by `{cmd}` ({elapsed:.0f} s); do not edit by hand.", "",
              f"Every problem was run with `amr_sim bench --paper`: the paper's five and GA in paper "
@@ -187,6 +294,7 @@ def write_report(problems: list[Problem], algos: list[str], seeds: int, out: str
               "own A*, Theta* and visibility graph run on our maps.",
               "- **Clearance.** Our lengths keep the stated clearance from every obstacle; where the "
               "paper's robot is a point (the [16] maps) we use clearance 0.", ""]
+    lines += figure or []
     for table in sorted(by_table, key=lambda t: (len(t), t)):
         lines += [f"## {table}", ""]
         for p, rows in by_table[table]:
@@ -452,9 +560,18 @@ def main(argv: list[str] | None = None) -> int:
         for s in scens:
             print(f"bench {os.path.relpath(s, ROOT)}", file=sys.stderr)
             problems += load_problems(s, run_bench(args.amr_sim, s, algos, args.seeds, args.work))
+        curves: list[Curves] = []
+        for s in scens:
+            if os.path.splitext(os.path.basename(s))[0] in CONVERGENCE_SCENARIOS:
+                print(f"convergence {os.path.relpath(s, ROOT)}", file=sys.stderr)
+                curves += convergence(args.amr_sim, s, args.seeds)
     except sim.SimError as e:
         print(f"make_results: {e}", file=sys.stderr)
         return 1
+    lstar = {p.name: p.lstar for p in problems}
+    for cv in curves:
+        cv.lstar = lstar.get(cv.problem, math.nan)
+    figure = convergence_section(curves, plot_convergence(curves, args.out))
     extra: list[str] = []
     if args.cost_seeds:
         print(f"cost specs on {os.path.relpath(args.cost_scenario, ROOT)}", file=sys.stderr)
@@ -464,7 +581,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"make_results: {e}", file=sys.stderr)
             return 1
         extra = cost_section(study, args.cost_scenario, args.cost_seeds)
-    write_report(problems, algos, args.seeds, args.out, "make results", time.time() - t0, extra)
+    write_report(problems, algos, args.seeds, args.out, "make results", time.time() - t0, extra,
+                 figure)
     print(f"wrote {args.out}", file=sys.stderr)
     return 0
 

@@ -96,11 +96,16 @@ def write_png(fig: plt.Figure, path: str) -> None:
 
 
 def log_axes(ax: Any, x: bool = True, y: bool = True) -> None:
-    """Logarithmic x and/or y with ticks at 1, 2, 5 x 10^k labelled as plain numbers."""
-    for on, axis, setter in ((x, ax.xaxis, ax.set_xscale), (y, ax.yaxis, ax.set_yscale)):
+    """Logarithmic x and/or y (call it after plotting) with ticks at 1, 2, 5 x 10^k labelled as
+    plain numbers, or at 1, 1.5, 2, 3, 5, 7 x 10^k where the data span less than a decade."""
+    for on, axis, setter, lim in ((x, ax.xaxis, ax.set_xscale, ax.get_xlim),
+                                  (y, ax.yaxis, ax.set_yscale, ax.get_ylim)):
         if on:
             setter("log")
-            axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+            lo, hi = lim()
+            narrow = lo > 0 and hi / lo < 10
+            subs = (1.0, 1.5, 2.0, 3.0, 5.0, 7.0) if narrow else (1.0, 2.0, 5.0)
+            axis.set_major_locator(LogLocator(subs=subs))
             axis.set_major_formatter(FormatStrFormatter("%g"))
             axis.set_minor_formatter(NullFormatter())
 
