@@ -11,7 +11,8 @@ default pipeline and in paper mode:
 * growth: plan time, instructions (optional) and maximum RSS against the map
   side (generated room maps, 0.05 m cells, the world growing with the map),
   against the number of particles and against the number of waypoints; a
-  least-squares fit of log(time) on log(size) gives the exponent of each.
+  least-squares fit of log(time) on log(size) gives the exponent of each;
+* plots of both beside the report (img/REPORT_case_a.png, img/REPORT_growth.png).
 
 The swarm's workspace is fixed at build time (`amr_sim bench --sizes`);
 the host process also holds the map (one bit per cell, its block summary and

@@ -11,7 +11,8 @@ failure and, separately, as "collision reported as success", which must be
 0). A valid path shorter than refpath's lower bound by more than 1e-4 m (paths
 may cut corners by up to 1e-5 m) would mean a reference bug; it is counted
 too. The binary is copied to a temporary directory first, so rebuilding it
-during a run does not disturb the run. The report is generated entirely from the runs.
+during a run does not disturb the run. The report is generated entirely from the runs; its
+plot, the distribution of L/L*, is img/REPORT_ratio.png beside it.
 
 Exit status: 0, or 1 when any collision was reported as success or any path
 beat the lower bound (or on bad usage).

@@ -28,6 +28,9 @@ turning, no tracking, no margins, no delays), so the price is an upper estimate 
 real centralised planner would save, except for the reference's lattice headings (up to
 11 % slower, stated there).
 
+Plots beside the report (img/): ours against the reference per scenario, and the true driven
+paths of fleet_warehouse_10 (--tracks).
+
 Run: make bench-fleet (or python -m amrtools.fleet_bench, or amr-fleet-bench)
 """
 from __future__ import annotations

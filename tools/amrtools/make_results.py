@@ -9,7 +9,8 @@ scenario file's ``paper:`` block (the paper's printed values). Its last
 section, "Multi-objective cost on Case A" (issue 8), runs ``amr_sim run
 --scenario maps/scenarios/case_a.yaml --cost SPEC`` for each of COST_SPECS on
 seeds 1..--cost-seeds and tabulates the torque energy, lengths and cost terms
-of the run summaries.
+of the run summaries. The convergence of the five on Case A and Case B (Figs. 6(b), 19) is
+plotted from ``amr_sim plan --paper --history`` on the same seeds (img/results_convergence.png).
 """
 from __future__ import annotations
 

@@ -13,7 +13,8 @@ Collisions are checked twice: the simulator's own `driven_collision_free`,
 and independently the true driven path (AMR0/TRUTH, read from the run's LCM
 log with the lcm bindings via amrlog) checked with refpath.check_path at
 the clearance. The faults alone and the pairs with a lost command are then
-driven again at --tracker-gain 0.5 (extra rows). Writes Markdown tables.
+driven again at --tracker-gain 0.5 (extra rows). Writes Markdown tables and, beside the
+report, img/robustness_faults.png (each row's worst final error and cross-track).
 
 Run: make robustness (or .venv/bin/python -m amrtools.robustness, or amr-robustness)
 """

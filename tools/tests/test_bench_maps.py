@@ -64,3 +64,6 @@ def test_short_run_on_a_public_map(amr_sim: str, tmp_path) -> None:
     assert "| every path collision-free by the independent check | default 0, A* 0," in text
     assert "20 of 20 entries (1 maps)" in text
     assert "| turtlebot3_world | 384 x 384 @ 0.05 m | default |" in text
+    # the MovingAI plot beside the report, linked relative (tools/tests/test_report_plots.py)
+    assert "![L/L* and plan time of the planners on the MovingAI maps](img/report_movingai.png)" in text
+    assert (tmp_path / "img" / "report_movingai.png").stat().st_size > 0
