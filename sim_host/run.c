@@ -203,7 +203,7 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     w->clearance = o->have_clearance || scn_path == NULL ? o->req.clearance : scn->clearance;
     amr_robot_params_t body;
     amr_robot_params_paper(&body);
-    w->separation = amr_mission_peer_separation(w->clearance, &body);
+    w->separation = amr_robot_separation(w->clearance, &body);
     w->events = scn->event;
     w->n_events = scn->n_events;
     w->only = o->robot;

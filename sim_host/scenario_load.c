@@ -603,21 +603,19 @@ amr_err_t amr_scenario_check_starts(const amr_scenario_t *s, const char *path, f
 {
     amr_robot_params_t body;
     amr_robot_params_paper(&body);
-    /* what the fleet keeps between robots: two discs of the clearance, and
-     * never less than two bodies (L / 2 each) */
-    const float half = clearance > 0.5f * body.L ? clearance : 0.5f * body.L;
+    const float sep = amr_robot_separation(clearance, &body); /* what the fleet keeps */
     for (uint32_t i = 1; i < s->n_robots; ++i) {
         for (uint32_t j = 0; j < i; ++j) {
             const amr_scn_robot_t *a = &s->robot[j], *b = &s->robot[i];
             float d = amr_normf(b->start[0] - a->start[0], b->start[1] - a->start[1]);
-            if (!(d >= 2.0f * half)) {
+            if (!(d >= sep)) {
                 if (msg != NULL && msg_len > 0) {
                     snprintf(msg, msg_len,
                              "%s: field 'robots[%lu].start': robots[%lu] (id %ld) starts %.9g m "
                              "from robots[%lu] (id %ld), closer than %.9g m = 2 max(clearance "
                              "%.9g, body radius %.9g): their discs overlap",
                              path, (unsigned long)i, (unsigned long)i, (long)b->id, (double)d,
-                             (unsigned long)j, (long)a->id, (double)(2.0f * half),
+                             (unsigned long)j, (long)a->id, (double)sep,
                              (double)clearance, (double)(0.5f * body.L));
                 }
                 return AMR_ERR_FORMAT;

@@ -88,7 +88,7 @@ typedef struct {
     const char *map_name;
     const char *name;        /* the scenario's name ("" for run --map) */
     float clearance;
-    float separation;        /* robots' centres keep this apart (amr_mission_peer_separation) */
+    float separation;        /* robots' centres keep this apart (amr_robot_separation) */
     uint32_t n;
     sim_robot_t robot[SIM_MAX_ROBOTS];
     const amr_scn_event_t *events;

@@ -369,17 +369,17 @@ START_TEST(peer_separation_never_below_the_body)
 {
     amr_robot_params_t r;
     amr_robot_params_paper(&r);
-    ck_assert_float_eq(amr_mission_peer_separation(0.0f, &r), r.L);
-    ck_assert_float_eq(amr_mission_peer_separation(-1.0f, &r), r.L);
-    ck_assert_float_eq(amr_mission_peer_separation(NAN, &r), r.L);
-    ck_assert_float_eq(amr_mission_peer_separation(0.1f, &r), r.L);
-    ck_assert_float_eq(amr_mission_peer_separation(0.15f, &r), 0.30f);
-    ck_assert_float_eq(amr_mission_peer_separation(INFINITY, &r), INFINITY);
+    ck_assert_float_eq(amr_robot_separation(0.0f, &r), r.L);
+    ck_assert_float_eq(amr_robot_separation(-1.0f, &r), r.L);
+    ck_assert_float_eq(amr_robot_separation(NAN, &r), r.L);
+    ck_assert_float_eq(amr_robot_separation(0.1f, &r), r.L);
+    ck_assert_float_eq(amr_robot_separation(0.15f, &r), 0.30f);
+    ck_assert_float_eq(amr_robot_separation(INFINITY, &r), INFINITY);
     amr_map_t m;
     empty_map(&m);
     amr_mission_config_t cfg;
     amr_mission_config_default(&cfg, &m);
-    ck_assert_float_eq(cfg.peer_separation, amr_mission_peer_separation(cfg.plan.clearance, &cfg.robot));
+    ck_assert_float_eq(cfg.peer_separation, amr_robot_separation(cfg.plan.clearance, &cfg.robot));
 }
 END_TEST
 

@@ -24,6 +24,12 @@ amr_err_t amr_robot_params_check(const amr_robot_params_t *p)
     return AMR_OK;
 }
 
+float amr_robot_separation(float c, const amr_robot_params_t *robot)
+{
+    float body = 0.5f * robot->L;
+    return 2.0f * (c > body ? c : body); /* NaN c: body */
+}
+
 amr_err_t amr_twist_from_derivatives(float xd, float yd, float xdd, float ydd, float *v, float *w)
 {
     if (v == NULL || w == NULL || !amr_isfinitef(xd) || !amr_isfinitef(yd) ||

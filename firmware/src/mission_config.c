@@ -46,7 +46,7 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->max_replans = 10u;
     memcpy(cfg->channel_prefix, "AMR0", 5);
     cfg->robot_id = 0;
-    cfg->peer_separation = amr_mission_peer_separation(cfg->plan.clearance, &cfg->robot);
+    cfg->peer_separation = amr_robot_separation(cfg->plan.clearance, &cfg->robot);
     /* a peer's pose is one period old and it moves one more period before
      * our step ends: 2 v_max Ts, plus float slack */
     cfg->peer_margin = 2.0f * cfg->limits.v_max * cfg->limits.ts + 0.02f;
@@ -55,10 +55,4 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->move_aside = true;
     cfg->aside_radius = 6.0f;
     cfg->aside_wait_s = 60.0f;
-}
-
-float amr_mission_peer_separation(float c, const amr_robot_params_t *robot)
-{
-    float body = 0.5f * robot->L;
-    return 2.0f * (c > body ? c : body); /* NaN c: body */
 }

@@ -21,6 +21,14 @@ void amr_robot_params_paper(amr_robot_params_t *p);
 /* AMR_ERR_ARG unless every parameter is finite and > 0. */
 amr_err_t amr_robot_params_check(const amr_robot_params_t *p);
 
+/* The distance two robots' centres keep: twice the larger of the
+ * clearance c and the robot's body radius (L / 2, the circle through the
+ * wheels' contact points; README "clearance"). The clearance is how near
+ * the map the robot may come; the body is there whatever c is, so c = 0
+ * (a path may touch cell edges) does not let two robots meet. A NaN
+ * or negative c counts as 0. */
+float amr_robot_separation(float c, const amr_robot_params_t *robot);
+
 typedef struct {
     float v;          /* V_Lin, m/s (Eq. 23) */
     float w;          /* W_ang, rad/s (Eq. 24) */

@@ -91,7 +91,7 @@ typedef struct {
      * stops there and arrives short of the goal. peer_separation 0 switches
      * the fleet rules off. */
     int32_t robot_id;          /* priority: lower ids go first */
-    float peer_separation;     /* m: amr_mission_peer_separation by default */
+    float peer_separation;     /* m: amr_robot_separation by default */
     float peer_margin;         /* m */
     float yield_radius;        /* m */
     /* The peers' reports are checked first (amr/peers.h): rejected ones
@@ -117,19 +117,11 @@ typedef struct {
  * limits' 0.6 m/s wheels are within 0.8 of 1.0 m/s), goal 0.02 m, align
  * 0.01 rad, timeout 30 s, hold 0.04 m, replan at 0.08 m, 10 replans; the
  * paper's robot; default limits; robot 0, peers kept
- * amr_mission_peer_separation(clearance, robot) apart (2 x 0.15 m at the default clearance)
+ * amr_robot_separation(clearance, robot) apart (2 x 0.15 m at the default clearance)
 
  * with a margin of 2 v_max Ts + 0.02 m, yield within 1.5 m; the peer
  * guard's defaults (amr_peer_guard_config_default). */
 void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map);
-
-/* The distance two robots' centres keep: twice the larger of the
- * clearance c and the robot's body radius (L / 2, the circle through the
- * wheels' contact points; README "clearance"). The clearance is how near
- * the map the robot may come; the body is there whatever c is, so c = 0
- * (a path may touch cell edges) does not let two robots meet. A
- * non-finite or negative c counts as 0. */
-float amr_mission_peer_separation(float c, const amr_robot_params_t *robot);
 
 typedef struct {
     amr_mission_state_t state;

@@ -1,8 +1,8 @@
 /* The resolution graph's bit planes (amr/flood.h, docs/equations.md,
  * "Completeness"), shared by the flood and the grid searches: a plane of
- * the cells whose centre is point-free at the clearance (the nodes), and
- * one of the grid points where two diagonal nodes meet and which are
- * point-free (the diagonal edges). Rows run along the map's longer side,
+ * the cells whose centre keeps the clearance (amr_point_free: the nodes),
+ * and one of the grid points where two diagonal nodes meet and which keep
+ * it too (the diagonal edges). Rows run along the map's longer side,
  * each padded to whole 32-bit words; (u, v) is (x, y), or (y, x) when the
  * map is taller than wide (transposed). Built by dilating the occupancy
  * bits by the offsets within the clearance; the checker itself
