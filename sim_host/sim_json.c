@@ -33,6 +33,9 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "arrived_short", json_boolean(m->arrived_short));
     jset(o, "asides", json_integer(m->asides));
     jset(o, "trajectories", json_integer(m->trajs));
+    jset(o, "schedules", json_integer(m->schedules));
+    jset(o, "schedule_failures", json_integer(m->sched_failures));
+    jset(o, "scheduled_waits", json_integer(m->sched_waits));
     jset(o, "arrived_aside", json_boolean(m->arrived_aside));
     jset(o, "torque_energy", jreal(r->torque_energy));
     jset(o, "wheel_work", jreal(r->wheel_work));

@@ -77,6 +77,14 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->asides = 0;
     m->trajs = 0;
     m->arrived_aside = false;
+    m->sched_mode = AMR_MISSION_SCHED_NONE;
+    memset(&m->sched, 0, sizeof m->sched);
+    m->sched_t0 = 0.0f;
+    m->sched_tick0 = 0;
+    m->sched_key = 0;
+    m->schedules = 0;
+    m->sched_failures = 0;
+    m->sched_waits = 0;
     m->rejected_logged = 0;
     m->cfg.peer_guard.ts = m->cfg.limits.ts;
     m->cfg.peer_guard.own_id = cfg->robot_id;
@@ -202,8 +210,9 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
     m->t_total = 0.0f;
     m->aligned = false;
     amr_tracker_reset(&m->tracker);
-    m->trajs++;
-    amr_mission_pub_traj(m);
+    /* timed around the robots of higher priority from this period (which
+     * does not move) on, and shared */
+    amr_mission_schedule(m, pose->theta, 1u, true);
     set_state(m, AMR_MISSION_TRACK, "planned: track");
 }
 
@@ -274,7 +283,8 @@ static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr
             rule = PEER_HOLD;
             other = other || !still_higher;
         } else if (!parked && p->id < cfg->robot_id && m->aside == AMR_MISSION_ASIDE_NONE &&
-                   d_next < cfg->yield_radius + reach && !off_its_way(m, p, next, keep)) {
+                   d_next < cfg->yield_radius + reach && !off_its_way(m, p, next, keep) &&
+                   !amr_mission_scheduled_around(m, p)) {
             rule = PEER_HOLD; /* yield to a robot of higher priority on its way */
             other = other || !still_higher;
         }
@@ -391,6 +401,12 @@ static bool back_off(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t 
 static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *pose,
                     const amr_traj_ref_t *now, float ts, amr_traj_ref_t *next)
 {
+    if (amr_mission_schedule_waits(m)) {
+        /* its timing waits here for a robot of higher priority */
+        m->t_total -= ts;
+        stop(m);
+        return true;
+    }
     float lag = amr_distf(pose->x, pose->y, now->x, now->y);
     float t_before = m->t;
     if (now->done) {
@@ -469,8 +485,11 @@ static bool makes_way(amr_mission_t *m, const amr_peer_slot_t *s, bool parked, f
     if (parked) {
         return true;
     }
-    if (s->id > m->cfg.robot_id) {
-        return false;
+    if (s->id > m->cfg.robot_id || m->sched_mode == AMR_MISSION_SCHED_TIMED) {
+        return false; /* timed around it */
+    }
+    if (m->cfg.schedule) {
+        return true; /* no timing around it found: out of its way */
     }
     amr_traj_ref_t now;
     amr_mission_sample_ref(m, m->t, &now);
@@ -620,6 +639,7 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
             m->aligned = true;
         }
     }
+    amr_mission_schedule_check(m, pose.theta);
     amr_traj_ref_t now;
     amr_mission_sample_ref(m, m->t, &now);
     if (arrived_or_lost(m, &here, &now, ts)) {

@@ -53,6 +53,7 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->yield_radius = 1.5f;
     amr_peer_guard_config_default(&cfg->peer_guard, cfg->limits.v_max, cfg->limits.ts, 0);
     cfg->move_aside = true;
+    cfg->schedule = true;
     cfg->aside_radius = 6.0f;
     cfg->aside_wait_s = 60.0f;
 }

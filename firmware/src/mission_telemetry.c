@@ -85,29 +85,29 @@ void amr_mission_pub_plan(amr_mission_t *m, const amr_plan_request_t *req, bool 
     publish(m, "PATH", amr_msgs_path_t_encode(m->msg, 0, (int)sizeof m->msg, &p));
 }
 
-/* The reference, shared (TRAJ, firmware/msgs/traj_t.lcm): n samples dt
- * apart, dt the fewest whole periods that fit the duration into
- * AMR_SHARE_MAX_SAMPLES samples, and the largest deviation of the
- * reference, every period, from the chords between the samples. */
+/* The reference as timed (amr_mission_schedule), shared (TRAJ,
+ * firmware/msgs/traj_t.lcm): n samples dt apart from now, dt the fewest
+ * whole periods that fit the timing into AMR_SHARE_MAX_SAMPLES samples,
+ * and the largest deviation, every period, of the timed reference from
+ * the chords between the samples at the same time. */
 void amr_mission_pub_traj(amr_mission_t *m)
 {
-    const float ts = m->cfg.limits.ts, dur = m->traj.duration;
+    const float ts = m->cfg.limits.ts;
     amr_msgs_traj_t tr;
     memset(&tr, 0, sizeof tr);
     tr.utime = (int64_t)hal_time_us(m->hal);
     tr.seq = (int32_t)m->trajs;
-    tr.duration = dur;
-    uint32_t periods = (uint32_t)ceilf(dur / ts);
+    uint32_t periods = m->sched.arrival;
+    tr.duration = (float)periods * ts;
     uint32_t per = (periods + AMR_SHARE_MAX_SAMPLES - 2u) / (AMR_SHARE_MAX_SAMPLES - 1u);
     per = per > 0u ? per : 1u;
     tr.dt = (float)per * ts;
-    uint32_t n = (periods + per - 1u) / per + 1u; /* the last at the duration */
+    uint32_t n = (periods + per - 1u) / per + 1u; /* the last at the arrival */
     n = n < 2u ? 2u : n;
     tr.n_points = (int32_t)n;
     amr_traj_ref_t r;
     for (uint32_t k = 0; k < n; ++k) {
-        float t = (float)k * tr.dt;
-        amr_traj_sample(&m->traj, t < dur ? t : dur, &r);
+        amr_mission_scheduled_ref(m, k * per < periods ? k * per : periods, &r);
         tr.x[k] = r.x;
         tr.y[k] = r.y;
     }
@@ -118,7 +118,7 @@ void amr_mission_pub_traj(amr_mission_t *m)
         if (k + 1u >= n) {
             break;
         }
-        amr_traj_sample(&m->traj, (float)j * ts, &r);
+        amr_mission_scheduled_ref(m, j, &r);
         float lx = tr.x[k] + f * (tr.x[k + 1u] - tr.x[k]), ly = tr.y[k] + f * (tr.y[k + 1u] - tr.y[k]);
         float d = amr_distf(r.x, r.y, lx, ly);
         worst = d > worst ? d : worst;

@@ -1,7 +1,7 @@
 /* The mission's telemetry (DESIGN.md 4): PATH, CONVERGENCE and TRAJ with
  * a plan, STATE and WHEEL_CMD every period, EVENT on changes; encoded into
- * the mission's buffer and handed to the HAL. Private to mission.c and
- * mission_telemetry.c. */
+ * the mission's buffer and handed to the HAL; and the reference's timing.
+ * Private to mission.c, mission_telemetry.c and mission_schedule.c. */
 #ifndef AMR_MISSION_TELEMETRY_H
 #define AMR_MISSION_TELEMETRY_H
 
@@ -18,6 +18,19 @@ void amr_mission_pub_tick(amr_mission_t *m, const hal_pose_t *pose);
  * reports this period (own, inconsistent: how many of them claimed this
  * robot's id, or were replays, jumps or clocks ahead). */
 void amr_mission_log_rejected(amr_mission_t *m, uint32_t own, uint32_t inconsistent);
+
+/* The reference's timing (mission_schedule.c): searched from the present
+ * (m->t, heading theta) after extra_hold periods at rest, shared (TRAJ,
+ * seq + 1) when publish or when it changed; checked each tracking period
+ * (late by half a period: timed again and shared; the trajectories of the
+ * robots of higher priority changed: timed again); whether this period
+ * waits (counted); whether slot s is a robot it is timed around; where the
+ * timing puts the reference after j periods. */
+void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish);
+void amr_mission_schedule_check(amr_mission_t *m, float theta);
+bool amr_mission_schedule_waits(amr_mission_t *m);
+bool amr_mission_scheduled_around(amr_mission_t *m, const amr_peer_slot_t *s);
+void amr_mission_scheduled_ref(amr_mission_t *m, uint32_t j, amr_traj_ref_t *r);
 
 /* amr_traj_sample of the mission's trajectory, remembering the last one. */
 void amr_mission_sample_ref(amr_mission_t *m, float t, amr_traj_ref_t *ref);

@@ -177,6 +177,13 @@
 #define AMR_MISSION_RETREAT_STEP_MM 40
 #endif
 
+/* Runs of waits a robot's timing around the robots of higher priority
+ * keeps (amr/schedule.h; 4 B each in the mission): a timing that needs
+ * more is not used (the reference runs untimed, the peer rules decide). */
+#ifndef AMR_SCHED_MAX_WAITS
+#define AMR_SCHED_MAX_WAITS 8u
+#endif
+
 /* Bytes of the mission's telemetry encoding buffer (the largest message,
  * PATH, needs about 330). */
 #ifndef AMR_MISSION_MSG_BYTES
@@ -287,6 +294,9 @@
 #endif
 #if AMR_MISSION_RETREAT_STEP_MM < 1 || AMR_MISSION_RETREAT_STEP_MM > 1000
 #error "AMR_MISSION_RETREAT_STEP_MM must be in [1, 1000]"
+#endif
+#if AMR_SCHED_MAX_WAITS < 1 || AMR_SCHED_MAX_WAITS > 255
+#error "AMR_SCHED_MAX_WAITS must be in [1, 255]"
 #endif
 #if AMR_MISSION_MSG_BYTES < 64 || AMR_MISSION_MSG_BYTES > 65535
 #error "AMR_MISSION_MSG_BYTES must be in [64, 65535]"

@@ -108,6 +108,11 @@ typedef struct {
      * most), then goes on to its goal, or stays (ARRIVED, arrived_aside)
      * when a parked peer holds the goal. false: never. */
     bool move_aside;
+    /* Planning around the others (docs/fleet.md; amr/schedule.h): the
+     * reference is timed, with waits, around the shared trajectories of
+     * the moving robots of higher priority, and shared with that timing.
+     * false: untimed (the peer rules alone). */
+    bool schedule;
     float aside_radius;          /* m */
     float aside_wait_s;          /* s */
 } amr_mission_config_t;
@@ -167,7 +172,24 @@ typedef struct {
     uint32_t asides;             /* times it moved aside */
     uint32_t trajs;              /* references built (TRAJ seq) */
     bool arrived_aside;          /* ARRIVED aside: a parked peer holds its goal */
+    /* the reference's timing around the robots of higher priority
+     * (mission_schedule.c): what the robot shares on TRAJ */
+    uint8_t sched_mode;          /* AMR_MISSION_SCHED_* */
+    amr_sched_t sched;           /* from its period 0 */
+    float sched_t0;              /* the reference's time at period 0, s */
+    uint32_t sched_tick0;        /* the tick of period 0 */
+    uint32_t sched_key;          /* the trajectories it was made around */
+    uint32_t schedules;          /* timings searched */
+    uint32_t sched_failures;     /* of them, with no safe timing found (untimed) */
+    uint32_t sched_waits;        /* periods waited as timed */
 } amr_mission_t;
+
+/* sched_mode: no reference yet; timed around every moving robot of higher
+ * priority that shared a trajectory (the peer rules still apply); untimed
+ * (none found, or switched off: the reference as it runs). */
+#define AMR_MISSION_SCHED_NONE 0u
+#define AMR_MISSION_SCHED_TIMED 1u
+#define AMR_MISSION_SCHED_UNTIMED 2u
 
 #define AMR_MISSION_ASIDE_NONE 0u
 #define AMR_MISSION_ASIDE_GOING 1u   /* planning or driving to a refuge */

@@ -40,6 +40,7 @@
 #include "amr/cost.h"
 #include "amr/err.h"
 #include "amr/flood.h"
+#include "amr/schedule.h"
 #include "amr/search.h"
 #include "amr/swarm.h"
 
@@ -133,6 +134,7 @@ typedef struct {
         amr_ga_t ga;
         amr_search_t search;
         amr_flood_t flood;
+        amr_sched_ws_t sched; /* the mission's, between plans (amr/schedule.h) */
         struct {
             float x[AMR_CORRIDOR_MAX_NODES], y[AMR_CORRIDOR_MAX_NODES];
             float nx[AMR_CORRIDOR_MAX_NODES], ny[AMR_CORRIDOR_MAX_NODES];

@@ -1,0 +1,204 @@
+/* The mission's timing around the robots with priority over it (issue 19;
+ * amr/schedule.h, docs/fleet.md "Planning around the others"): which
+ * shared trajectories it plans around, when it plans again, what it
+ * shares, and the waits it keeps. Private to the mission. */
+#include <math.h>
+#include <string.h>
+
+#include "amr/aside.h"
+#include "amr/mathf.h"
+#include "amr/schedule.h"
+#include "mission_telemetry.h"
+
+static bool moving(int8_t s)
+{
+    return s == (int8_t)AMR_MISSION_PLAN || s == (int8_t)AMR_MISSION_TRACK;
+}
+
+/* The shared trajectory of the peer of slot s, when it is one the robot
+ * plans around: a moving peer of higher priority whose trajectory it could
+ * have sent. */
+static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
+{
+    return s->id < m->cfg.robot_id && moving(s->state) && hal_peer_traj_get(m->hal, s->id, t) &&
+           amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
+                                m->cfg.peer_guard.v_max);
+}
+
+/* What the schedule depends on: the ids and sequence numbers of the
+ * trajectories it plans around (FNV-1a over them). */
+static uint32_t constraints_key(amr_mission_t *m)
+{
+    uint32_t key = 2166136261u;
+    hal_peer_traj_t t;
+    for (uint32_t i = 0; i < m->peers.n; ++i) {
+        const amr_peer_slot_t *s = &m->peers.slot[i];
+        if (constraint(m, s, &t)) {
+            uint32_t v[2] = {(uint32_t)s->id, (uint32_t)t.seq};
+            for (uint32_t j = 0; j < 2u; ++j) {
+                key = (key ^ v[j]) * 16777619u;
+            }
+        }
+    }
+    return key;
+}
+
+bool amr_mission_scheduled_around(amr_mission_t *m, const amr_peer_slot_t *s)
+{
+    hal_peer_traj_t t;
+    return m->sched_mode == AMR_MISSION_SCHED_TIMED && constraint(m, s, &t);
+}
+
+/* The peers' trajectories into the work area as schedule constraints;
+ * returns how many. */
+static uint32_t gather(amr_mission_t *m, amr_sched_ws_t *ws, uint32_t n_st, amr_sched_peer_t *out)
+{
+    const float ts = hal_period_s(m->hal);
+    const int64_t now = (int64_t)hal_time_us(m->hal);
+    /* the distance kept: the peer rules' (separation + margin for a report a
+     * period old), the trajectory's own deviation and AMR_ASIDE_MARGIN for
+     * the tracking, and one period of driving for a peer up to a period
+     * late on its own timing (it shares a new one beyond that) */
+    const float keep = m->cfg.peer_separation + m->cfg.peer_margin + AMR_ASIDE_MARGIN +
+                       m->cfg.limits.v_max * ts;
+    uint32_t n = 0;
+    hal_peer_traj_t t;
+    for (uint32_t i = 0; i < m->peers.n; ++i) {
+        const amr_peer_slot_t *s = &m->peers.slot[i];
+        float *xy = amr_sched_peer_samples(ws, n_st, n);
+        if (xy == NULL || !constraint(m, s, &t)) {
+            continue;
+        }
+        memcpy(xy, t.x, t.n_points * sizeof *xy);
+        memcpy(xy + t.n_points, t.y, t.n_points * sizeof *xy);
+        amr_sched_peer_t *p = &out[n++];
+        p->x = xy;
+        p->y = xy + t.n_points;
+        p->n = t.n_points;
+        p->t0 = (float)((int64_t)t.utime - now) * 1e-6f / ts;
+        p->dt = t.dt / ts;
+        p->keep = keep + t.max_deviation;
+        /* parked at its goal: the peer rules' distance from where it stops */
+        p->keep_end = m->cfg.peer_separation + m->cfg.peer_margin + m->cfg.goal_tolerance;
+    }
+    return n;
+}
+
+/* Periods of turning in place to the trajectory's start heading, at the
+ * wheels' limit, plus one. */
+static uint32_t align_periods(amr_mission_t *m, float theta)
+{
+    if (m->aligned) {
+        return 0u;
+    }
+    amr_traj_ref_t r;
+    amr_traj_sample(&m->traj, 0.0f, &r);
+    float w = 2.0f * m->cfg.limits.wheel_max / m->cfg.robot.L * hal_period_s(m->hal);
+    float turn = fabsf(amr_wrap_pi(r.theta - theta));
+    return w > 0.0f ? (uint32_t)ceilf(turn / w) + 1u : 1u;
+}
+
+/* The stations: the reference every period from m->t to its end. */
+static uint32_t stations(amr_mission_t *m, amr_sched_ws_t *ws)
+{
+    const float ts = hal_period_s(m->hal), dur = m->traj.duration;
+    float rest = dur - m->t;
+    uint32_t n = rest > 0.0f ? (uint32_t)ceilf(rest / ts) + 1u : 1u;
+    float *st = amr_sched_stations(ws, n);
+    if (st == NULL) {
+        return 0u;
+    }
+    for (uint32_t k = 0; k < n; ++k) {
+        float t = m->t + (float)k * ts;
+        amr_traj_ref_t r;
+        amr_traj_sample(&m->traj, t < dur ? t : dur, &r);
+        st[2u * k] = r.x;
+        st[2u * k + 1u] = r.y;
+    }
+    return n;
+}
+
+/* The untimed schedule: the reference as it runs, after the turn. */
+static void untimed(amr_sched_t *s, uint32_t n_st, uint32_t hold)
+{
+    memset(s, 0, sizeof *s);
+    s->n_waits = hold > 0u ? 1u : 0u;
+    s->len[0] = (uint16_t)hold;
+    s->arrival = hold + n_st - 1u;
+}
+
+/* Whether schedule a (made at tick ta) and b (made at tick tb >= ta)
+ * put the robot at the same place at every tick from tb on. */
+static bool same_timing(const amr_sched_t *a, uint32_t ta, const amr_sched_t *b, uint32_t tb)
+{
+    uint32_t off = tb - ta, base = amr_sched_station(a, off);
+    uint32_t end = a->arrival > off + b->arrival ? a->arrival - off : b->arrival;
+    for (uint32_t t = 0; t <= end; ++t) {
+        if (amr_sched_station(a, off + t) - base != amr_sched_station(b, t)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish)
+{
+    amr_sched_ws_t *ws = &m->planner.ws.sched;
+    amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
+    uint32_t hold = extra_hold + align_periods(m, theta);
+    uint32_t n_st = stations(m, ws);
+    amr_sched_t s;
+    amr_err_t err = AMR_ERR_CAPACITY;
+    uint32_t n_peers = 0;
+    m->sched_key = constraints_key(m);
+    if (m->cfg.schedule && n_st > 0u) {
+        n_peers = gather(m, ws, n_st, peers);
+        err = amr_sched_plan(ws, n_st, hold > 65535u ? 65535u : hold, peers, n_peers, &s);
+        m->schedules++;
+    }
+    if (err != AMR_OK) {
+        m->sched_failures += m->cfg.schedule ? 1u : 0u;
+        untimed(&s, n_st > 0u ? n_st : 1u, hold > 65535u ? 65535u : hold);
+    }
+    uint8_t mode = err == AMR_OK ? AMR_MISSION_SCHED_TIMED : AMR_MISSION_SCHED_UNTIMED;
+    bool changed = publish || mode != m->sched_mode ||
+                   !same_timing(&m->sched, m->sched_tick0, &s, m->ticks);
+    m->sched = s;
+    m->sched_mode = mode;
+    m->sched_tick0 = m->ticks;
+    m->sched_t0 = m->t;
+    if (changed) {
+        m->trajs++;
+        amr_mission_pub_traj(m);
+    }
+}
+
+void amr_mission_schedule_check(amr_mission_t *m, float theta)
+{
+    const float ts = hal_period_s(m->hal);
+    uint32_t j = m->ticks - m->sched_tick0;
+    float planned = m->sched_t0 + (float)amr_sched_station(&m->sched, j) * ts;
+    bool late = m->t < m->sched_t0 + (float)m->sched.arrival * ts && planned - m->t > 0.5f * ts;
+    if (late) {
+        amr_mission_schedule(m, theta, 0u, true); /* its timing changed: shared anew */
+    } else if (constraints_key(m) != m->sched_key) {
+        amr_mission_schedule(m, theta, 0u, false);
+    }
+}
+
+bool amr_mission_schedule_waits(amr_mission_t *m)
+{
+    if (!amr_sched_waits(&m->sched, m->ticks - m->sched_tick0)) {
+        return false;
+    }
+    m->sched_waits++;
+    return true;
+}
+
+/* Where the shared trajectory puts the robot after j periods. */
+void amr_mission_scheduled_ref(amr_mission_t *m, uint32_t j, amr_traj_ref_t *r)
+{
+    const float ts = hal_period_s(m->hal);
+    float t = m->sched_t0 + (float)amr_sched_station(&m->sched, j) * ts;
+    amr_traj_sample(&m->traj, t < m->traj.duration ? t : m->traj.duration, r);
+}
