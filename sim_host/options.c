@@ -13,7 +13,7 @@
 enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
     O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_ROBOT,
-    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_FAULT,
+    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
 };
@@ -54,6 +54,7 @@ static const opt_def_t k_opts[] = {
     {"peer-timeout", required_argument, O_PEER_TIMEOUT, R},
     {"peer-drop", required_argument, O_PEER_DROP, R},
     {"realtime", no_argument, O_REALTIME, R},
+    {"untimed", no_argument, O_UNTIMED, R},
     {"log", required_argument, O_LOG, R},
     {"lcm-url", required_argument, O_LCM_URL, R},
     {"heading", required_argument, O_HEADING, R},
@@ -242,6 +243,7 @@ static void set_flag(int id, options_t *o)
     o->history = o->history || id == O_HISTORY;
     o->sizes = o->sizes || id == O_SIZES;
     o->realtime = o->realtime || id == O_REALTIME;
+    o->untimed = o->untimed || id == O_UNTIMED;
 }
 
 /* --map FILE --start X,Y --goal X,Y */

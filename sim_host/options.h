@@ -41,6 +41,7 @@ typedef struct {
     float max_time;          /* s; 0 when not given */
     float peer_timeout;      /* s (default 10) */
     bool realtime;           /* --realtime */
+    bool untimed;            /* --untimed: no timing around the robots of higher priority */
     float peer_drop;         /* probability a peer STATE is dropped on receipt, [0, 0.9] */
     const char *log;
     const char *lcm_url;

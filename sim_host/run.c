@@ -75,6 +75,9 @@ static const char k_run_options[] =
     "                    for a silent peer)\n"
     "  --realtime        one period per Ts of wall time (0.2 s: 5 Hz), as a robot\n"
     "                    runs; late_periods counts those that ran late\n"
+    "  --untimed         robots do not time their references around the shared\n"
+    "                    trajectories of the robots of higher priority: the peer\n"
+    "                    rules and moving aside alone (docs/fleet.md)\n"
     "  --peer-drop P     drop each peer STATE a robot receives with probability P,\n"
     "                    [0, 0.9] (default 0; seeded --fault-seed)\n"
     "  --log FILE.lcm    write every message into an LCM log file\n"
@@ -210,6 +213,7 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     w->peer_timeout_s = (double)o->peer_timeout;
     sim_drop_init(&w->drop, o->peer_drop, o->faults.hal.seed);
     w->realtime = o->realtime;
+    w->untimed = o->untimed;
     float max_time = o->max_time > 0.0f ? o->max_time : scn_path != NULL ? SCENARIO_MAX_TIME : RUN_MAX_TIME;
     w->max_ticks = (uint32_t)(max_time / AMR_CONTROL_PERIOD_S);
     /* telemetry: one LCM handle and one log for the robots of this process */

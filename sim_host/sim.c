@@ -80,6 +80,7 @@ static void mission_config(sim_world_t *w, sim_robot_t *r, const amr_plan_reques
         cfg->wheel_hw_max = sim_faults_motor_limit(f);
     }
     cfg->robot_id = r->id;
+    cfg->schedule = !w->untimed;
     cfg->peer_separation = amr_robot_separation(w->clearance, &cfg->robot);
     snprintf(cfg->channel_prefix, sizeof cfg->channel_prefix, "AMR%d", (int)r->id);
 }

@@ -136,6 +136,7 @@ json_t *sim_world_json(const sim_world_t *w, const amr_objective_t *cost)
     jset(o, "peer_messages_dropped", json_integer((json_int_t)w->drop.dropped));
     jset(o, "peer_trajs_received", json_integer((json_int_t)w->peer_trajs_received));
     jset(o, "realtime", json_boolean(w->realtime));
+    jset(o, "timed", json_boolean(!w->untimed));
     jset(o, "late_periods", json_integer(w->late_periods));
     jset(o, "wall_ms", jreal(w->wall_ms));
     if (cost != NULL) {

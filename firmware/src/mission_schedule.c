@@ -34,7 +34,7 @@ static uint32_t constraints_key(amr_mission_t *m)
     for (uint32_t i = 0; i < m->peers.n; ++i) {
         const amr_peer_slot_t *s = &m->peers.slot[i];
         if (constraint(m, s, &t)) {
-            uint32_t v[2] = {(uint32_t)s->id, (uint32_t)t.seq};
+            const uint32_t v[2] = {(uint32_t)s->id, (uint32_t)t.seq};
             for (uint32_t j = 0; j < 2u; ++j) {
                 key = (key ^ v[j]) * 16777619u;
             }
@@ -144,15 +144,14 @@ static bool same_timing(const amr_sched_t *a, uint32_t ta, const amr_sched_t *b,
 void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish)
 {
     amr_sched_ws_t *ws = &m->planner.ws.sched;
-    amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
     uint32_t hold = extra_hold + align_periods(m, theta);
     uint32_t n_st = stations(m, ws);
     amr_sched_t s;
     amr_err_t err = AMR_ERR_CAPACITY;
-    uint32_t n_peers = 0;
     m->sched_key = constraints_key(m);
     if (m->cfg.schedule && n_st > 0u) {
-        n_peers = gather(m, ws, n_st, peers);
+        amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
+        uint32_t n_peers = gather(m, ws, n_st, peers);
         err = amr_sched_plan(ws, n_st, hold > 65535u ? 65535u : hold, peers, n_peers, &s);
         m->schedules++;
     }

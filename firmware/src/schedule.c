@@ -194,32 +194,36 @@ amr_err_t amr_sched_plan(amr_sched_ws_t *ws, uint32_t n_st, uint32_t hold,
     }
     sweep_t s = {.st = ws->f, .n_st = n_st, .peers = peers, .n_peers = n_peers};
     uint32_t words = (n_st + 31u) / 32u, base = rows_base(n_st);
-    uint32_t max_rows = (AMR_SCHED_WORK_WORDS - base) / words;
-    max_rows = max_rows < MAX_ROWS ? max_rows : MAX_ROWS;
-    if (max_rows < 2u) {
+    if ((AMR_SCHED_WORK_WORDS - base) / words < 2u) {
         return AMR_ERR_CAPACITY;
     }
+    uint32_t max_rows = (AMR_SCHED_WORK_WORDS - base) / words;
+    max_rows = max_rows < MAX_ROWS ? max_rows : MAX_ROWS;
     uint32_t *rows = &ws->w[base];
     memset(rows, 0, words * sizeof *rows);
     rows[0] = 1u;
-    uint32_t lo = 0u, hi = 0u;
-    for (uint32_t t = 0;; ++t) {
+    uint32_t lo = 0u, hi = 0u, t = 0u;
+    for (;;) {
         const uint32_t *cur = rows + (size_t)t * words;
         if (bit(cur, n_st - 1u) && goal_stays_safe(&s, t, t_end)) {
             out->arrival = t;
             out->rows = t + 1u;
             return backtrack(rows, words, n_st, hold, out);
         }
-        if (t + 1u >= max_rows) {
-            out->rows = t + 1u;
-            return AMR_ERR_NO_PATH;
+        /* cppcheck-suppress knownConditionTrueFalse ; its value analysis takes
+         * max_rows for 0, which the capacity test above rules out */
+        if (t + 1u == max_rows) {
+            break; /* the horizon */
         }
         peers_at(&s, t + 1u);
         if (!sweep_row(&s, cur, rows + (size_t)(t + 1u) * words, words, t >= hold, &lo, &hi)) {
             out->rows = t + 2u;
             return AMR_ERR_NO_PATH; /* trapped: no safe station at t + 1 */
         }
+        ++t;
     }
+    out->rows = max_rows;
+    return AMR_ERR_NO_PATH;
 }
 
 uint32_t amr_sched_station(const amr_sched_t *s, uint32_t t)

@@ -90,32 +90,36 @@ def read_log(path: str) -> dict[str, list]:
 
 
 def test_shared_trajectory_is_the_reference(amr_sim: str, tmp_path) -> None:
-    """TRAJ (issue 19, item 1) against the reference the robot published period by period in
-    its STATEs (ref_x, ref_y at t_ref): the samples are the reference at k dt, and a receiver
-    interpolating between them is never further off than max_deviation."""
+    """TRAJ (issue 19, items 1 and 2) against the reference the robot published period by
+    period in its STATEs: sample k is where the reference is at the TRAJ's time + k dt, by the
+    clock (the turn in place and any waits included), and a receiver interpolating between the
+    samples is never further off than max_deviation. A STATE's reference is where the command
+    of its period aims: where the robot is a period later."""
     log = str(tmp_path / "a.lcm")
     p = subprocess.run([amr_sim, "run", "--map", os.path.join(MAPS, "case_a.yaml"), "--start", "0.75,7.5",
                         "--goal", "4.7,3.0", "--lcm-url", "none", "--log", log],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     ch = read_log(log)
-    (tr,) = ch["AMR0/TRAJ"]
+    (tr,) = ch["AMR0/TRAJ"]  # alone, on time: one timing for the whole run
     assert tr.seq == 1 and 2 <= tr.n_points <= 32
     per = tr.dt / 0.2
     assert abs(per - round(per)) < 1e-4 and round(per) >= 1
     assert (tr.n_points - 2) * tr.dt < tr.duration <= (tr.n_points - 1) * tr.dt + 1e-4
     assert (tr.x[tr.n_points - 1], tr.y[tr.n_points - 1]) == pytest.approx((4.7, 3.0), abs=1e-4)
+    assert (tr.x[0], tr.y[0]) == pytest.approx((0.75, 7.5), abs=1e-4)
     matched = 0
     worst = 0.0
     for s in ch["AMR0/STATE"]:
-        if not s.has_ref or s.t_ref > tr.duration:
+        tau = (s.utime - tr.utime) * 1e-6 + 0.2
+        if not s.has_ref or tau > tr.duration + 1e-4:
             continue
-        q = s.t_ref / tr.dt
-        if abs(q - round(q)) < 1e-4:  # t_ref is a sum of periods: k dt up to float rounding
+        q = tau / tr.dt
+        if abs(q - round(q)) < 1e-4:
             assert (s.ref_x, s.ref_y) == pytest.approx((tr.x[round(q)], tr.y[round(q)]), abs=1e-4)
             matched += 1
         k = min(int(q), tr.n_points - 2)
-        f = (s.t_ref - k * tr.dt) / (min((k + 1) * tr.dt, tr.duration) - k * tr.dt)
+        f = min(1.0, (tau - k * tr.dt) / (min((k + 1) * tr.dt, tr.duration) - k * tr.dt))
         lx = tr.x[k] + f * (tr.x[k + 1] - tr.x[k])
         ly = tr.y[k] + f * (tr.y[k + 1] - tr.y[k])
         worst = max(worst, math.hypot(s.ref_x - lx, s.ref_y - ly))
