@@ -122,7 +122,7 @@ static int check_robot(const sim_world_t *w, const char *scn_path, uint32_t i,
 {
     char msg[MSG_LEN];
     amr_problem_t check = {&w->hm.map, {sr->start[0], sr->start[1]}, {sr->goal[0], sr->goal[1]},
-                           w->clearance, 1, NULL};
+                           w->clearance, 1, NULL, NULL};
     amr_err_t bad = amr_baseline_check(&check);
     if (bad == AMR_OK) {
         return -1;

@@ -769,7 +769,7 @@ START_TEST(plan_checks_requests_as_the_baselines)
         case 8: r.start[0] = NAN; r.algo = AMR_ALGO_COUNT; break;
         }
         const amr_problem_t q = {r.map, {r.start[0], r.start[1]}, {r.goal[0], r.goal[1]},
-                                 r.clearance, 0, NULL};
+                                 r.clearance, 0, NULL, NULL};
         ck_assert_int_eq(amr_baseline_check(&q), want[k]);
         amr_plan_result_t out;
         ck_assert_int_eq(amr_plan(&g_pl, &r, NULL, 0, &out), want[k]);

@@ -36,12 +36,26 @@ void amr_polyline_reverse(float *xy, uint32_t n)
 }
 
 /* The penalty of amr_path_cost for bad segments and violations: with
- * map width + height and the resolution both > 0, every operation rounds
- * monotonically, so it never decreases when bad or viol grows. */
-static float penalty_of(const amr_map_t *map, uint32_t bad, uint32_t viol)
+ * weights >= 0, every operation rounds monotonically, so it never
+ * decreases when bad or viol grows. */
+typedef struct {
+    float segment, cell; /* metres per bad segment, per violation */
+} weights_t;
+
+static weights_t weights_of(const amr_problem_t *prob)
 {
-    return (float)bad * (amr_map_width_m(map) + amr_map_height_m(map)) +
-           (float)viol * map->resolution;
+    const amr_map_t *map = prob->map;
+    weights_t w = {amr_map_width_m(map) + amr_map_height_m(map), map->resolution};
+    if (prob->penalty != NULL) { /* times 1 is exact: the same bits as without */
+        w.segment *= prob->penalty->segment;
+        w.cell *= prob->penalty->cell;
+    }
+    return w;
+}
+
+static float penalty_of(const weights_t *w, uint32_t bad, uint32_t viol)
+{
+    return (float)bad * w->segment + (float)viol * w->cell;
 }
 
 /* The one cost pass behind amr_path_cost and amr_path_cost_below. The
@@ -61,6 +75,7 @@ static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
                        amr_cost_terms_t *terms, float bound)
 {
     const amr_map_t *map = prob->map;
+    const weights_t wt = weights_of(prob);
     float len = 0.0f;
     float px = prob->start[0], py = prob->start[1];
     for (uint16_t i = 0; i <= k; ++i) {
@@ -83,17 +98,17 @@ static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
         float qx = i < k ? wp[2 * i] : prob->goal[0];
         float qy = i < k ? wp[2 * i + 1] : prob->goal[1];
         uint32_t cap = AMR_VIOLATION_CAP;
-        bool ends = bounded && base + penalty_of(map, bad + 1u, viol + cap) >= bound;
+        bool ends = bounded && base + penalty_of(&wt, bad + 1u, viol + cap) >= bound;
         if (ends) {
             /* the fewest n with the bound reached: 1, the common case (one
              * more bad segment is enough), else bisection in lo .. cap */
             uint32_t lo = 2u;
-            if (base + penalty_of(map, bad + 1u, viol + 1u) >= bound) {
+            if (base + penalty_of(&wt, bad + 1u, viol + 1u) >= bound) {
                 cap = 1u;
             }
             while (lo < cap) {
                 uint32_t mid = lo + (cap - lo) / 2u;
-                if (base + penalty_of(map, bad + 1u, viol + mid) >= bound) {
+                if (base + penalty_of(&wt, bad + 1u, viol + mid) >= bound) {
                     cap = mid;
                 } else {
                     lo = mid + 1u;
@@ -105,7 +120,7 @@ static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
             ++bad;
             viol += n;
             if (ends && n >= cap) {
-                return base + penalty_of(map, bad, viol); /* >= bound, <= the cost */
+                return base + penalty_of(&wt, bad, viol); /* >= bound, <= the cost */
             }
         }
         px = qx;
@@ -116,7 +131,7 @@ static float path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
         terms->bad_segments = bad;
         terms->violations = viol;
     }
-    return base + penalty_of(map, bad, viol);
+    return base + penalty_of(&wt, bad, viol);
 }
 
 float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,

@@ -108,11 +108,12 @@ static amr_err_t check_request(const amr_plan_request_t *req, amr_proof_t *proof
     if ((unsigned)req->algo >= AMR_ALGO_COUNT || req->particles > AMR_MAX_PARTICLES ||
         req->particles == 1 || req->iterations > AMR_MAX_ITERATIONS ||
         req->waypoints > AMR_MAX_WAYPOINTS ||
-        (req->objective != NULL && amr_objective_check(req->objective) != AMR_OK)) {
+        (req->objective != NULL && amr_objective_check(req->objective) != AMR_OK) ||
+        (req->tuning != NULL && !amr_tuning_ok(req->tuning))) {
         return AMR_ERR_ARG;
     }
     const amr_problem_t q = {req->map, {req->start[0], req->start[1]},
-                             {req->goal[0], req->goal[1]}, req->clearance, 0u, NULL};
+                             {req->goal[0], req->goal[1]}, req->clearance, 0u, NULL, NULL};
     amr_err_t err = amr_baseline_check(&q);
     if (err == AMR_ERR_BLOCKED) {
         /* amr_baseline_check tries the start first */
@@ -398,6 +399,7 @@ static void set_problem(amr_problem_t *prob, const amr_plan_request_t *req)
     prob->clearance = req->clearance;
     prob->objective = req->objective != NULL && !amr_objective_is_length(req->objective)
                           ? req->objective : NULL;
+    prob->penalty = req->tuning != NULL ? &req->tuning->penalty : NULL; /* NULL: 1, 1 */
 }
 
 /* The path and its checks into out; AMR_OK when it is free. */
@@ -528,6 +530,11 @@ amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *hist
     par.seed = req->seed;
     par.particles = req->particles ? req->particles : DEFAULT_PARTICLES;
     par.iterations = req->iterations ? req->iterations : DEFAULT_ITERATIONS;
+    amr_tuning_t tuning; /* the named parameters: the mode's values unless given */
+    if (req->tuning == NULL) {
+        amr_tuning_default(&tuning, req->paper);
+    }
+    amr_swarm_params_tune(&par, req->tuning != NULL ? req->tuning : &tuning);
     if (req->paper) {
         return plan_paper(pl, req, &par, history, history_cap, &p, out);
     }

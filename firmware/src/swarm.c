@@ -49,9 +49,60 @@ void amr_swarm_params_default(amr_swarm_params_t *par, amr_algo_t algo)
     par->alpha = 0.5f;
     par->alpha_final = 1e-4f / 0.9f;
     par->r_fixed = -1.0f;
+    par->r2_fixed = -1.0f;
     par->vmax_frac = 0.2f;
+    par->alpha_scale = 0.0f;
+    par->walls = AMR_WALLS_STOP;
+    par->printed = 0;
     par->init_path = NULL;
     par->init_spread = 0.0f;
+}
+
+void amr_tuning_default(amr_tuning_t *t, bool paper)
+{
+    memset(t, 0, sizeof *t);
+    t->vmax = paper ? 0.0f : 0.2f;
+    t->alpha = 0.5f;
+    t->alpha_final = paper ? 1.0f : 1e-4f / 0.9f;
+    t->alpha_scale = paper ? 0.01f : 0.0f;
+    t->r1 = -1.0f;
+    t->r2 = -1.0f;
+    t->penalty.segment = 1.0f;
+    t->penalty.cell = 1.0f;
+    t->walls = (uint8_t)(paper ? AMR_WALLS_NONE : AMR_WALLS_STOP);
+    t->printed = 0;
+}
+
+static bool r_ok(float r)
+{
+    return r < 0.0f || r <= 1.0f;
+}
+
+bool amr_tuning_ok(const amr_tuning_t *t)
+{
+    const float f[] = {t->vmax, t->alpha, t->alpha_final, t->alpha_scale, t->r1, t->r2,
+                       t->penalty.segment, t->penalty.cell};
+    for (unsigned i = 0; i < sizeof f / sizeof f[0]; ++i) {
+        if (!amr_isfinitef(f[i])) {
+            return false;
+        }
+    }
+    return t->vmax >= 0.0f && t->alpha >= 0.0f && t->alpha_final > 0.0f &&
+           t->alpha_final <= 1.0f && t->alpha_scale >= 0.0f && r_ok(t->r1) && r_ok(t->r2) &&
+           t->penalty.segment >= 0.0f && t->penalty.cell >= 0.0f &&
+           t->walls <= AMR_WALLS_NONE && (t->printed & ~AMR_PRINTED_ALL) == 0;
+}
+
+void amr_swarm_params_tune(amr_swarm_params_t *par, const amr_tuning_t *t)
+{
+    par->vmax_frac = t->vmax;
+    par->alpha = t->alpha;
+    par->alpha_final = t->alpha_final;
+    par->alpha_scale = t->alpha_scale;
+    par->r_fixed = t->r1;
+    par->r2_fixed = t->r2;
+    par->walls = t->walls;
+    par->printed = t->printed;
 }
 
 float amr_logistic_next(float z, float mu)
@@ -75,8 +126,8 @@ float amr_linear_decrease(float hi, float lo, uint32_t t_max, uint32_t iter)
 static bool params_ok(const amr_swarm_params_t *p)
 {
     const float f[] = {p->z0, p->mu, p->w_min, p->w_max, p->c_min, p->c_max, p->c_const,
-                       p->beta0, p->gamma, p->alpha, p->alpha_final, p->r_fixed, p->vmax_frac,
-                       p->init_spread};
+                       p->beta0, p->gamma, p->alpha, p->alpha_final, p->r_fixed, p->r2_fixed,
+                       p->vmax_frac, p->alpha_scale, p->init_spread};
     for (unsigned i = 0; i < sizeof f / sizeof f[0]; ++i) {
         if (!amr_isfinitef(f[i])) {
             return false;
@@ -86,7 +137,8 @@ static bool params_ok(const amr_swarm_params_t *p)
            p->particles <= AMR_MAX_PARTICLES && p->iterations >= 1 &&
            p->iterations <= AMR_MAX_ITERATIONS && p->z0 > 0.0f && p->z0 < 1.0f &&
            p->mu > 0.0f && p->mu <= 4.0f && p->alpha >= 0.0f && p->alpha_final > 0.0f &&
-           p->vmax_frac > 0.0f && p->init_spread >= 0.0f && p->gamma >= 0.0f;
+           p->vmax_frac >= 0.0f && p->alpha_scale >= 0.0f && p->walls <= AMR_WALLS_NONE &&
+           (p->printed & ~AMR_PRINTED_ALL) == 0 && p->init_spread >= 0.0f && p->gamma >= 0.0f;
 }
 
 static void evaluate(amr_swarm_t *s, uint16_t p)
@@ -148,7 +200,9 @@ amr_err_t amr_swarm_init(amr_swarm_t *s, const amr_problem_t *prob,
     s->scale = amr_map_width_m(m) > amr_map_height_m(m) ? amr_map_width_m(m) : amr_map_height_m(m);
     s->z = par->z0;
     s->alpha = par->alpha;
-    s->alpha_decay = amr_expf(amr_logf(par->alpha_final) / (float)par->iterations);
+    s->alpha_decay = par->alpha_final == 1.0f
+                         ? 1.0f /* constant (Table 2) */
+                         : amr_expf(amr_logf(par->alpha_final) / (float)par->iterations);
     s->history = history;
     s->history_cap = history_cap;
     s->iter = 0;
@@ -185,7 +239,9 @@ amr_err_t amr_swarm_init(amr_swarm_t *s, const amr_problem_t *prob,
  * results as computing them in place). */
 typedef struct {
     float range[AMR_MAX_DIM]; /* hi - lo */
-    float vmax[AMR_MAX_DIM];  /* velocity clamp: vmax_frac * (hi - lo) */
+    float vmax[AMR_MAX_DIM];  /* velocity clamp: vmax_frac * (hi - lo); 0: none */
+    float step[AMR_MAX_DIM];  /* unit of the random step alpha eps: range or alpha_scale */
+    bool simd;                /* the usual practice (clamp, walls stop): move4 applies */
 } step_consts_t;
 
 static void step_consts(const amr_swarm_t *s, step_consts_t *k)
@@ -193,26 +249,36 @@ static void step_consts(const amr_swarm_t *s, step_consts_t *k)
     for (uint16_t d = 0; d < s->dim; ++d) {
         k->range[d] = s->hi[d] - s->lo[d];
         k->vmax[d] = s->par.vmax_frac * k->range[d];
+        k->step[d] = s->par.alpha_scale > 0.0f ? s->par.alpha_scale : k->range[d];
     }
+    k->simd = s->par.vmax_frac > 0.0f && s->par.walls == AMR_WALLS_STOP;
 }
 
-/* Velocity clamp and absorbing walls: a coordinate that hits a bound
- * stops there and loses its velocity component. */
-static void move(float *xp, float *vp, float vmax, float lo, float hi)
+/* A coordinate at x that leaves [lo, hi]: back to the bound unless the
+ * walls are none. */
+static float wall(float x, float lo, float hi, uint8_t walls)
 {
-    float v = amr_clampf(*vp, -vmax, vmax);
+    return walls != AMR_WALLS_NONE ? amr_clampf(x, lo, hi) : x;
+}
+
+/* Eq. 14 with the velocity clamp (vmax > 0) and the walls: with
+ * AMR_WALLS_STOP a coordinate that hits a bound stops there and loses its
+ * velocity component. */
+static void move(float *xp, float *vp, float vmax, float lo, float hi, uint8_t walls)
+{
+    float v = vmax > 0.0f ? amr_clampf(*vp, -vmax, vmax) : *vp;
     float x = *xp + v; /* Eq. 14 */
     if (x < lo || x > hi) {
-        x = amr_clampf(x, lo, hi);
-        v = 0.0f;
+        x = wall(x, lo, hi, walls);
+        v = walls == AMR_WALLS_STOP ? 0.0f : v;
     }
     *vp = v;
     *xp = x;
 }
 
-static float r_coeff(amr_swarm_t *s)
+static float r_coeff(amr_swarm_t *s, float fixed)
 {
-    return s->par.r_fixed < 0.0f ? amr_rng_uniform(&s->rng) : s->par.r_fixed;
+    return fixed < 0.0f ? amr_rng_uniform(&s->rng) : fixed;
 }
 
 #if AMR_SIMD4
@@ -240,14 +306,14 @@ static void step_pso_family(amr_swarm_t *s, float w, float c1, float c2)
         float *x = s->x[p], *v = s->v[p];
         const float *pb = s->pbest[p];
         for (uint16_t d = 0; d < dim; ++d) {
-            r1[d] = r_coeff(s);
-            r2[d] = r_coeff(s);
+            r1[d] = r_coeff(s, s->par.r_fixed);
+            r2[d] = r_coeff(s, s->par.r2_fixed);
         }
         uint16_t d = 0;
 #if AMR_SIMD4
         /* The same operations four coordinates at a time (simd.h). */
         const amr_v4f vw = amr_v4_splat(w), vc1 = amr_v4_splat(c1), vc2 = amr_v4_splat(c2);
-        for (; d + 4u <= dim; d += 4u) {
+        for (; k.simd && d + 4u <= dim; d += 4u) {
             amr_v4f vx = amr_v4_load(x + d);
             amr_v4f vv = vw * amr_v4_load(v + d) + vc1 * amr_v4_load(r1 + d) * (amr_v4_load(pb + d) - vx) +
                          vc2 * amr_v4_load(r2 + d) * (amr_v4_load(s->gbest + d) - vx); /* Eq. 13 */
@@ -256,7 +322,7 @@ static void step_pso_family(amr_swarm_t *s, float w, float c1, float c2)
 #endif
         for (; d < dim; ++d) {
             v[d] = w * v[d] + c1 * r1[d] * (pb[d] - x[d]) + c2 * r2[d] * (s->gbest[d] - x[d]);
-            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
+            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d], s->par.walls);
         }
     }
 }
@@ -272,6 +338,7 @@ static void step_fa(amr_swarm_t *s)
     step_consts(s, &k);
     const float inv = 1.0f / s->scale;
     const float beta0 = s->par.beta0, gamma = s->par.gamma, alpha = s->alpha;
+    const float away = (s->par.printed & AMR_PRINTED_EQ18) ? -1.0f : 1.0f;
     const uint16_t n = s->par.particles, dim = s->dim;
     for (uint16_t i = 0; i < n; ++i) {
         float *xi = s->x[i];
@@ -289,8 +356,9 @@ static void step_fa(amr_swarm_t *s)
             float beta = beta0 * amr_expf_inline(-gamma * r2); /* Eq. 16 */
             for (uint16_t d = 0; d < dim; ++d) {
                 float eps = amr_rng_uniform(&s->rng) - 0.5f;
-                float x = xi[d] + beta * (xj[d] - xi[d]) + alpha * eps * k.range[d]; /* Eq. 18 */
-                xi[d] = amr_clampf(x, s->lo[d], s->hi[d]);
+                /* Eq. 18; printed: beta (x_i - x_j) */
+                float x = xi[d] + beta * (away * (xj[d] - xi[d])) + alpha * eps * k.step[d];
+                xi[d] = wall(x, s->lo[d], s->hi[d], s->par.walls);
             }
         }
     }
@@ -306,6 +374,7 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
     step_consts(s, &k);
     const float inv = 1.0f / s->scale, alpha = s->alpha;
     const uint16_t n = s->par.particles, dim = s->dim;
+    const bool printed = (s->par.printed & AMR_PRINTED_EQ21) != 0;
     float e[2 * AMR_MAX_DIM]; /* the damping factors of one particle */
     float xi[AMR_MAX_DIM];    /* its random steps, drawn in coordinate order */
     for (uint16_t p = 0; p < n; ++p) {
@@ -324,19 +393,25 @@ static void step_hybrid(amr_swarm_t *s, float w, float c1, float c2)
         /* The same operations four coordinates at a time (simd.h). */
         const amr_v4f vw = amr_v4_splat(w), vc1 = amr_v4_splat(c1), vc2 = amr_v4_splat(c2);
         const amr_v4f va = amr_v4_splat(alpha);
-        for (; d + 4u <= dim; d += 4u) {
+        for (; k.simd && !printed && d + 4u <= dim; d += 4u) {
             amr_v4f vx = amr_v4_load(x + d), vp = amr_v4_load(pb + d);
             amr_v4f vg = amr_v4_load(s->gbest + d);
             amr_v4f vv = vw * amr_v4_load(v + d) + vc1 * amr_v4_load(e + d) * (vp - vx) +
                          vc2 * amr_v4_load(e + dim + d) * (vg - vx) +
-                         va * amr_v4_load(xi + d) * amr_v4_load(k.range + d); /* Eq. 21 */
+                         va * amr_v4_load(xi + d) * amr_v4_load(k.step + d); /* Eq. 21 */
             move4(x, v, d, vv, &k, s);
         }
 #endif
         for (; d < dim; ++d) {
-            v[d] = w * v[d] + c1 * e[d] * (pb[d] - x[d]) + c2 * e[dim + d] * (s->gbest[d] - x[d]) +
-                   alpha * xi[d] * k.range[d]; /* Eq. 21 */
-            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d]);
+            /* Eq. 21 on the velocity; printed, on the position (W x(t)) */
+            float nv = w * (printed ? x[d] : v[d]) + c1 * e[d] * (pb[d] - x[d]) +
+                       c2 * e[dim + d] * (s->gbest[d] - x[d]) + alpha * xi[d] * k.step[d];
+            if (printed) {
+                x[d] = wall(nv, s->lo[d], s->hi[d], s->par.walls);
+                continue; /* no velocity: v stays 0 */
+            }
+            v[d] = nv;
+            move(&x[d], &v[d], k.vmax[d], s->lo[d], s->hi[d], s->par.walls);
         }
     }
 }
@@ -348,7 +423,8 @@ bool amr_swarm_step(amr_swarm_t *s)
         return false;
     }
     uint32_t it = s->iter + 1; /* the present iteration, 1 .. T_max */
-    s->z = amr_logistic_next(s->z, par->mu);                                    /* Eq. 7 */
+    s->z = (par->printed & AMR_PRINTED_EQ7) ? par->mu * s->z * (1.0f - par->z0) /* as printed */
+                                            : amr_logistic_next(s->z, par->mu); /* Eq. 7 */
     float w = amr_linear_decrease(par->w_max, par->w_min, par->iterations, it); /* Eq. 8 */
     switch (par->algo) {
     case AMR_ALGO_PSO:

@@ -10,6 +10,13 @@
 
 struct amr_objective; /* amr/objective.h */
 
+/* Weights of the penalty (1, 1: map width + height per colliding segment,
+ * the resolution per violation). The paper has no penalty. */
+typedef struct {
+    float segment;
+    float cell;
+} amr_penalty_t;
+
 typedef struct {
     const amr_map_t *map;
     float start[2];
@@ -17,6 +24,7 @@ typedef struct {
     float clearance;      /* metres, >= 0 */
     uint16_t waypoints;   /* K intermediate waypoints, 1 .. AMR_MAX_WAYPOINTS */
     const struct amr_objective *objective; /* NULL: Eq. 6 length (the default) */
+    const amr_penalty_t *penalty; /* NULL: weights 1, 1 */
 } amr_problem_t;
 
 typedef struct {
@@ -27,7 +35,8 @@ typedef struct {
 
 /* Cost of the path start -> wp[0..k) -> goal: length (or, with an
  * objective, amr_objective_path_cost) + penalty, where the
- * penalty is bad_segments * (map width + height) + violations * resolution.
+ * penalty is bad_segments * (map width + height) * w_segment + violations *
+ * resolution * w_cell (prob->penalty's weights, 1 and 1 without one).
  * terms may be NULL. A path is feasible exactly when the penalty is 0. */
 float amr_path_cost(const amr_problem_t *prob, const float *wp, uint16_t k,
                     amr_cost_terms_t *terms);

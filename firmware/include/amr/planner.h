@@ -65,6 +65,11 @@ typedef struct {
      * minimises this objective (amr/objective.h) and the final refinement,
      * which shortens, is kept only when it lowers the objective. */
     const struct amr_objective *objective;
+    /* NULL: the mode's values of the named parameters (amr_tuning_default:
+     * the paper's with paper, else ours). Otherwise every one of them, as
+     * given; caller-owned, read during amr_plan (the penalty weights also
+     * by amr_plan_merge_bends' problem, which checks no cost). */
+    const amr_tuning_t *tuning;
 } amr_plan_request_t;
 
 /* What a "no path" answer of the default planner rests on. */

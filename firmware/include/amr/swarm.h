@@ -31,6 +31,22 @@ typedef enum {
     AMR_ALGO_COUNT
 } amr_algo_t;
 
+/* Where a coordinate that leaves its bounds goes. Eq. 14 has no bounds
+ * (AMR_WALLS_NONE: a waypoint outside the map is a colliding one and the
+ * cost's penalty says so); STOP is the usual PSO practice. */
+typedef enum {
+    AMR_WALLS_STOP = 0, /* clamped to the bound, that velocity component zeroed */
+    AMR_WALLS_CLAMP,    /* clamped to the bound, the velocity kept */
+    AMR_WALLS_NONE      /* unbounded */
+} amr_walls_t;
+
+/* The printed forms of the errata (DESIGN.md 5), bits of .printed: set,
+ * the optimizer runs the equation as printed, to show it failing. */
+#define AMR_PRINTED_EQ7 0x01u  /* Z(k+1) = mu Z(k) (1 - Z(0)): grows as 2.8^k */
+#define AMR_PRINTED_EQ18 0x02u /* x_i + beta (x_i - x_j) + alpha eps: away from the brighter */
+#define AMR_PRINTED_EQ21 0x04u /* x(t+1) = W x(t) + ...: no velocity, pulled to the origin */
+#define AMR_PRINTED_ALL 0x07u
+
 /* The swarm algorithms of this file are the ones below AMR_ALGO_GA. */
 #define AMR_ALGO_SWARM_COUNT AMR_ALGO_GA
 
@@ -54,9 +70,15 @@ typedef struct {
     float alpha_final;    /* alpha is annealed geometrically to alpha*alpha_final
                              over T_max (Yang's FA reference code: 1e-4/0.9);
                              1 keeps it constant */
-    float r_fixed;        /* < 0: r1, r2 uniform [0,1] per dimension (Table 1);
+    float r_fixed;        /* r1 of Eq. 13: < 0 uniform [0,1] per dimension (Table 1);
                              else the fixed value (the text's 0.9) */
-    float vmax_frac;      /* velocity clamp, fraction of the bound range: 0.2 */
+    float r2_fixed;       /* r2 likewise */
+    float vmax_frac;      /* velocity clamp, fraction of the bound range: 0.2;
+                             0: none (the paper) */
+    float alpha_scale;    /* metres per unit of alpha eps (Eqs. 18, 21); 0: the
+                             coordinate's bound range (ours) */
+    uint8_t walls;        /* amr_walls_t: AMR_WALLS_STOP */
+    uint8_t printed;      /* AMR_PRINTED_* bits: 0 (the corrected forms) */
     /* Initialisation: NULL -> every waypoint uniform in the map (the paper);
      * else particle 0 is init_path (K waypoints, 2K floats) and the others
      * are it plus uniform noise of +- init_spread metres per coordinate. */
@@ -67,6 +89,32 @@ typedef struct {
 /* Table 2 defaults for an algorithm (particles 50, iterations 100;
  * particles AMR_DEFAULT_PARTICLES: fewer in a build that holds fewer). */
 void amr_swarm_params_default(amr_swarm_params_t *par, amr_algo_t algo);
+
+/* The named parameters of `amr_sim ... --set` (docs/equations.md, "Named
+ * parameters"): each addition to the paper's algorithm and each erratum,
+ * with the paper's value (paper mode) or ours (default mode). */
+typedef struct amr_tuning {
+    float vmax;          /* vmax_frac */
+    float alpha;         /* Eqs. 18, 21 */
+    float alpha_final;   /* alpha at T_max over alpha, geometric; 1: constant */
+    float alpha_scale;   /* as amr_swarm_params_t */
+    float r1, r2;        /* Eq. 13: < 0 uniform; else the fixed value */
+    amr_penalty_t penalty; /* amr/cost.h */
+    uint8_t walls;       /* amr_walls_t */
+    uint8_t printed;     /* AMR_PRINTED_* */
+} amr_tuning_t;
+
+/* paper: vmax 0, walls none, alpha 0.5 constant in the paper's units
+ * (alpha_scale 0.01 m: its maps are in centimetres), r1, r2 uniform,
+ * penalty 1, 1, the corrected errata. Else ours: vmax 0.2, walls stop,
+ * alpha annealed to 1e-4/0.9 of itself, alpha eps times the range. */
+void amr_tuning_default(amr_tuning_t *t, bool paper);
+
+/* Every value finite and in range (amr_swarm_params_t's rules). */
+bool amr_tuning_ok(const amr_tuning_t *t);
+
+/* The swarm's share of t into par. */
+void amr_swarm_params_tune(amr_swarm_params_t *par, const amr_tuning_t *t);
 
 typedef struct {
     /* state */
