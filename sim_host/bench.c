@@ -371,6 +371,7 @@ int cmd_bench(int argc, char **argv)
     base.waypoints = o.req.waypoints;
     base.paper = o.req.paper;
     base.polish = o.req.polish;
+    base.tuning = o.req.tuning; /* --set: points into o */
     if (o.have_cost) {
         g_bench_obj = o.objective;
         base.objective = &g_bench_obj;

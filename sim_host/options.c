@@ -9,10 +9,11 @@
 #include "cost.h"
 #include "ranges.h"
 #include "scenario_load.h"
+#include "tuning.h"
 
 enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
-    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_ROBOT,
+    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET, O_ROBOT,
     O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
@@ -46,6 +47,7 @@ static const opt_def_t k_opts[] = {
     {"polish", no_argument, O_POLISH, P | R | B},
     {"history", no_argument, O_HISTORY, P},
     {"cost", required_argument, O_COST, P | R | B},
+    {"set", required_argument, O_SET, P | R | B},
     {"memory", required_argument, O_MEMORY, P | D | R | B},
     {"seeds", required_argument, O_SEEDS, D | B},
     {"scenario", required_argument, O_SCENARIO, R | B},
@@ -166,6 +168,7 @@ static bool read_problem(int id, const char *opt, const char *v, host_cmd_t cmd,
         }
         o->scenario[o->n_scenarios++] = v;
         return true;
+    case O_SET: return host_set_parse(&o->set, opt, v, cmd == CMD_RUN, msg, len);
     default: break;
     }
     snprintf(msg, len, "%s: not an option of this command", opt);
@@ -279,6 +282,16 @@ static int check_needs(host_cmd_t cmd, options_t *o)
     if (rc >= 0) {
         return rc;
     }
+    if (o->set.waypoints != 0) {
+        if (o->req.waypoints != 0) {
+            return usage_error("--set K: the same as --waypoints: give one of them");
+        }
+        o->req.waypoints = o->set.waypoints;
+    }
+    if (host_set_resolve(&o->set, o->req.paper, &o->tuning)) {
+        o->req.tuning = &o->tuning;
+    }
+    o->faults.hal.eq5_printed = o->set.eq5_printed;
     if (o->have_cost) {
         if (cmd != CMD_BENCH && !host_algo_known(o->algo, HOST_ALGO_COST)) {
             char msg[MSG_LEN], list[256];
@@ -365,6 +378,9 @@ int parse_options(int argc, char **argv, host_cmd_t cmd, const char *const help[
         if (c == 'h') {
             for (unsigned i = 0; help[i] != NULL; ++i) {
                 printf(help[i], AMR_MAX_PARTICLES, AMR_MAX_ITERATIONS, AMR_MAX_WAYPOINTS);
+            }
+            if (cmd != CMD_DEMO) {
+                host_set_help(stdout, cmd == CMD_RUN);
             }
             return EXIT_SUCCESS;
         }

@@ -12,6 +12,7 @@
 #include "errors.h"
 #include "faults.h"
 #include "planners.h"
+#include "tuning.h"
 
 /* The commands; each option of the table names those that take it. */
 typedef enum { CMD_PLAN = 0, CMD_DEMO, CMD_RUN, CMD_BENCH, CMD_COUNT } host_cmd_t;
@@ -31,6 +32,8 @@ typedef struct {
     bool history;            /* plan --history */
     bool have_cost;          /* --cost SPEC: req.objective points at objective */
     amr_objective_t objective;
+    host_set_t set;          /* --set NAME=VALUE,...: what was given */
+    amr_tuning_t tuning;     /* ... resolved: req.tuning points here when any was */
     host_memory_t memory;    /* --memory host|firmware */
     uint32_t seeds;          /* demo (default 10), bench (default 30) */
     /* --scenario: run takes one, bench any number */

@@ -132,6 +132,13 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
     hal_plant_drive(&enc, vr, vl, ctx->L, ctx->ts, &ctx->odo_v, &ctx->odo_w);
     vr *= 1.0f - f->slip;
     vl *= 1.0f - f->slip;
+    if (f->eq5_printed) {
+        /* Eq. 5 as printed: the wheels' roles in the heading swapped (the
+         * position terms, Eqs. 3-4, are symmetric in them) */
+        float t = vr;
+        vr = vl;
+        vl = t;
+    }
     hal_plant_drive(&ctx->pose, vr, vl, ctx->L, ctx->ts, &ctx->v, &ctx->w);
     ctx->ticks++;
     measure(ctx);

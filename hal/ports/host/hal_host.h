@@ -48,6 +48,8 @@ typedef struct {
     float drop;        /* [0, 1) */
     uint32_t delay;    /* ticks, 0 .. HAL_HOST_MAX_DELAY */
     float saturate;    /* m/s per motor, 0 = no limit */
+    bool eq5_printed;  /* the plant as Eq. 5 is printed: theta += (v_l - v_r) Ts / L
+                          (run --set eq5=printed; DESIGN.md 5) */
     uint32_t seed;
 } hal_host_faults_t;
 
