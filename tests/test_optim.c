@@ -335,7 +335,7 @@ START_TEST(pso_single_step_by_hand)
     amr_swarm_params_default(&p, AMR_ALGO_PSO);
     p.particles = 2;
     p.iterations = 10;
-    p.r_fixed = 0.9f; /* the text's fixed r1 = r2 */
+    p.r_fixed = p.r2_fixed = 0.9f; /* the text's fixed r1 = r2 */
     ck_assert_int_eq(amr_swarm_init(&g_sw, &g_prob, &p, NULL, 0), AMR_OK);
     /* Place the particles by hand: particle 1 on the straight line (the
      * optimum), particle 0 off it, zero velocities. */
@@ -499,7 +499,7 @@ START_TEST(mcpso_coefficients)
     amr_swarm_params_default(&p, AMR_ALGO_MCPSO);
     p.particles = 2;
     p.iterations = 100;
-    p.r_fixed = 1.0f;
+    p.r_fixed = p.r2_fixed = 1.0f;
     ck_assert_int_eq(amr_swarm_init(&g_sw, &g_prob, &p, NULL, 0), AMR_OK);
     g_sw.x[0][0] = 3.0f; g_sw.x[0][1] = 3.5f;
     g_sw.x[1][0] = 3.5f; g_sw.x[1][1] = 3.0f;
@@ -542,6 +542,13 @@ START_TEST(each_optimizer_empty_map_reaches_straight_line)
     amr_plan_request_t r;
     request(&r, &m, (amr_algo_t)_i, true);
     r.goal[1] = 6.0f;
+    /* Paper mode with the usual practice of our named parameters (clamp,
+     * walls stop, alpha annealed and range-scaled): the bounds below are
+     * this configuration's; the printed algorithm, without them, is
+     * measured in docs/equations.md ("Named parameters"). */
+    amr_tuning_t practice;
+    amr_tuning_default(&practice, false);
+    r.tuning = &practice;
     amr_plan_result_t out;
     float hist[100];
     double straight = hypot(6.0, 4.0), mean = 0.0;
