@@ -137,8 +137,13 @@ def test_paper_on_demo_says_it_is_not_an_option_of_demo(amr_sim: str) -> None:
 def test_paper_is_a_flag_of_run_scenario(amr_sim: str) -> None:
     scn = os.path.join(ROOT, "maps", "scenarios", "case_a.yaml")
     p = run(amr_sim, "run", "--scenario", scn, "--paper", "--lcm-url", "none")
-    assert p.returncode == 0, p.stderr
+    # the printed optimizer (docs/equations.md, "Named parameters") may find no path: 2
+    assert p.returncode in (0, 2), p.stderr
     assert p.json()["robots"][0]["paper"] is True
+    q = run(amr_sim, "run", "--scenario", scn, "--paper", "--lcm-url", "none",
+            "--set", "vmax=0.2,walls=stop")
+    assert q.returncode in (0, 2), q.stderr
+    assert q.json()["robots"][0]["paper"] is True
 
 
 def test_option_of_another_command_is_named_as_such(amr_sim: str) -> None:
