@@ -2,7 +2,9 @@
  *
  * Paper mode (--paper): the chosen optimizer as the paper describes it:
  * K waypoints initialised uniformly in the map, Table 2 parameters, pure
- * length cost with the collision penalty, 50 x 100 by default.
+ * length cost with the collision penalty, 50 x 100 by default, and the
+ * paper's values of the named parameters (amr_tuning_t: no velocity
+ * clamp, no walls, alpha constant; docs/equations.md "Named parameters").
  *
  * Default mode (the best planner we can make, same budget bound; the
  * reasons are in docs/equations.md, "The default planner"):
