@@ -73,9 +73,10 @@ void amr_tuning_default(amr_tuning_t *t, bool paper)
     t->printed = 0;
 }
 
+/* r1, r2: < 0 (uniform) or a fixed value in [0, 1] */
 static bool r_ok(float r)
 {
-    return r < 0.0f || r <= 1.0f;
+    return r <= 1.0f;
 }
 
 bool amr_tuning_ok(const amr_tuning_t *t)
