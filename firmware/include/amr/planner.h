@@ -2,7 +2,9 @@
  *
  * Paper mode (--paper): the chosen optimizer as the paper describes it:
  * K waypoints initialised uniformly in the map, Table 2 parameters, pure
- * length cost with the collision penalty, 50 x 100 by default.
+ * length cost with the collision penalty, 50 x 100 by default, and the
+ * paper's values of the named parameters (amr_tuning_t: no velocity
+ * clamp, no walls, alpha constant; docs/equations.md "Named parameters").
  *
  * Default mode (the best planner we can make, same budget bound; the
  * reasons are in docs/equations.md, "The default planner"):
@@ -66,6 +68,11 @@ typedef struct {
      * minimises this objective (amr/objective.h) and the final refinement,
      * which shortens, is kept only when it lowers the objective. */
     const struct amr_objective *objective;
+    /* NULL: the mode's values of the named parameters (amr_tuning_default:
+     * the paper's with paper, else ours). Otherwise every one of them, as
+     * given; caller-owned, read during amr_plan (the penalty weights also
+     * by amr_plan_merge_bends' problem, which checks no cost). */
+    const amr_tuning_t *tuning;
 } amr_plan_request_t;
 
 /* What a "no path" answer of the default planner rests on. */
