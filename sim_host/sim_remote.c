@@ -41,6 +41,7 @@ bool sim_traj_decode(int32_t id, const uint8_t *data, uint32_t len, hal_peer_tra
     t->dt = m.dt;
     t->duration = m.duration;
     t->max_deviation = m.max_deviation;
+    t->making_way_for = m.making_way_for;
     for (uint32_t k = 0; k < t->n_points; ++k) {
         t->x[k] = m.x[k];
         t->y[k] = m.y[k];

@@ -210,9 +210,9 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
     m->t_total = 0.0f;
     m->aligned = false;
     amr_tracker_reset(&m->tracker);
-    /* timed around the robots of higher priority from this period (which
-     * does not move) on, and shared */
-    amr_mission_schedule(m, pose->theta, 1u, true);
+    /* timed (and shared) in the first period of tracking, from the pose
+     * it starts from */
+    m->sched_mode = AMR_MISSION_SCHED_NONE;
     set_state(m, AMR_MISSION_TRACK, "planned: track");
 }
 
@@ -639,7 +639,11 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
             m->aligned = true;
         }
     }
-    amr_mission_schedule_check(m, pose.theta);
+    if (m->sched_mode == AMR_MISSION_SCHED_NONE) {
+        amr_mission_schedule(m, pose.theta, 0u, true);
+    } else {
+        amr_mission_schedule_check(m, pose.theta);
+    }
     amr_traj_ref_t now;
     amr_mission_sample_ref(m, m->t, &now);
     if (arrived_or_lost(m, &here, &now, ts)) {

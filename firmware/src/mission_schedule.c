@@ -16,13 +16,18 @@ static bool moving(int8_t s)
 }
 
 /* The shared trajectory of the peer of slot s, when it is one the robot
- * plans around: a moving peer of higher priority whose trajectory it could
- * have sent. */
+ * plans around: a moving peer, whose trajectory it could have sent, of
+ * higher priority, or making way for this robot; while this robot makes
+ * way for a peer, that one has lower priority (it waits for it). */
 static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
 {
-    return s->id < m->cfg.robot_id && moving(s->state) && hal_peer_traj_get(m->hal, s->id, t) &&
-           amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
-                                m->cfg.peer_guard.v_max);
+    if (!moving(s->state) || !hal_peer_traj_get(m->hal, s->id, t) ||
+        !amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
+                              m->cfg.peer_guard.v_max)) {
+        return false;
+    }
+    bool yielded_to = m->aside == AMR_MISSION_ASIDE_GOING && m->aside_for == s->id;
+    return (s->id < m->cfg.robot_id && !yielded_to) || t->making_way_for == m->cfg.robot_id;
 }
 
 /* What the schedule depends on: the ids and sequence numbers of the
@@ -84,8 +89,10 @@ static uint32_t gather(amr_mission_t *m, amr_sched_ws_t *ws, uint32_t n_st, amr_
     return n;
 }
 
-/* Periods of turning in place to the trajectory's start heading, at the
- * wheels' limit, plus one. */
+/* Periods of turning in place to the trajectory's start heading: the
+ * deadbeat turn at the motors' limit (amr_tracker_track), a lower bound,
+ * so that the robot is never ahead of the timing it shares (a slower turn
+ * makes it late, and it is timed again). */
 static uint32_t align_periods(amr_mission_t *m, float theta)
 {
     if (m->aligned) {
@@ -93,9 +100,9 @@ static uint32_t align_periods(amr_mission_t *m, float theta)
     }
     amr_traj_ref_t r;
     amr_traj_sample(&m->traj, 0.0f, &r);
-    float w = 2.0f * m->cfg.limits.wheel_max / m->cfg.robot.L * hal_period_s(m->hal);
-    float turn = fabsf(amr_wrap_pi(r.theta - theta));
-    return w > 0.0f ? (uint32_t)ceilf(turn / w) + 1u : 1u;
+    float w = 2.0f * m->cfg.wheel_hw_max / m->cfg.robot.L * hal_period_s(m->hal);
+    float turn = fabsf(amr_wrap_pi(r.theta - theta)) - m->cfg.align_tolerance;
+    return turn > 0.0f && w > 0.0f ? (uint32_t)ceilf(turn / w) : 0u;
 }
 
 /* The stations: the reference every period from m->t to its end. */

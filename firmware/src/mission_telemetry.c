@@ -124,6 +124,7 @@ void amr_mission_pub_traj(amr_mission_t *m)
         worst = d > worst ? d : worst;
     }
     tr.max_deviation = worst;
+    tr.making_way_for = m->aside == AMR_MISSION_ASIDE_GOING ? m->aside_for : -1;
     publish(m, "TRAJ", amr_msgs_traj_t_encode(m->msg, 0, (int)sizeof m->msg, &tr));
 }
 

@@ -86,6 +86,7 @@ typedef struct {
     uint32_t n_points;      /* 2 .. AMR_SHARE_MAX_SAMPLES */
     float dt, duration;     /* s */
     float max_deviation;    /* m: of the reference from the chords */
+    int32_t making_way_for; /* the robot it makes way for, -1 none */
     float x[AMR_SHARE_MAX_SAMPLES], y[AMR_SHARE_MAX_SAMPLES];
 } hal_peer_traj_t;
 

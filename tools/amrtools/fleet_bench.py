@@ -124,6 +124,12 @@ class Run:
     late_periods: int
     within_limits: bool
     wall_s: float
+    #: periods robots were held by the peer rules; periods waited as timed; timings searched
+    #: and of them those with no safe timing (docs/fleet.md, "Planning around the others")
+    peer_holds: int = 0
+    timed_waits: int = 0
+    timings: int = 0
+    timing_failures: int = 0
     #: robot id -> [(utime, x, y), ...]: the TRUTH poses (kept for the trajectory plot)
     tracks: dict[int, list[tuple[int, float, float]]] = field(default_factory=dict, repr=False)
 
@@ -148,13 +154,13 @@ def map_collisions(tracks: dict[int, list[tuple[int, float, float]]], gmap: amrm
 
 
 def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: str,
-                 realtime: bool = False) -> Run:
-    """Runs one scenario one way and measures it."""
+                 realtime: bool = False, flags: Sequence[str] = ()) -> Run:
+    """Runs one scenario one way (with FLAGS for amr_sim run) and measures it."""
     path = os.path.join(SCN_DIR, name + ".yaml")
     with open(path, encoding="utf-8") as f:
         scn = yaml.safe_load(f)  # amr_sim reads it strictly; here only the ids and the map
     ids = [r["id"] for r in scn["robots"]]
-    extra = ["--max-time", str(MAX_TIME), "--fault-seed", "1"]
+    extra = ["--max-time", str(MAX_TIME), "--fault-seed", "1", *flags]
     if drop > 0:
         extra += ["--peer-drop", str(drop)]
     if realtime:
@@ -193,7 +199,8 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
     gmap = amrmap.load_map(os.path.join(SCN_DIR, scn["map"]))
     arrivals = [r["arrival_s"] for r in robots if r["state"] == "arrived"]
     mode = ("one process" if not processes else f"{len(ids)} processes") + \
-        (f", {drop:.0%} dropped" if drop > 0 else "") + (", 5 Hz" if realtime else "")
+        (f", {drop:.0%} dropped" if drop > 0 else "") + (", 5 Hz" if realtime else "") + \
+        "".join(f", {f}" for f in flags)
     return Run(
         scenario=name, mode=mode, robots=len(robots),
         arrived=sum(r["state"] == "arrived" and not r["arrived_short"] and not r["arrived_aside"]
@@ -213,7 +220,11 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
         timeouts=sum(s["peer_timeouts"] for s in summaries),
         late_periods=sum(s["late_periods"] for s in summaries),
         within_limits=all(r["peak_wheel_speed"] <= MOTOR_LIMIT + 1e-6 for r in robots),
-        wall_s=wall, tracks=tracks)
+        wall_s=wall, tracks=tracks,
+        peer_holds=sum(r["peer_holds"] for r in robots),
+        timed_waits=sum(r["scheduled_waits"] for r in robots),
+        timings=sum(r["schedules"] for r in robots),
+        timing_failures=sum(r["schedule_failures"] for r in robots))
 
 
 def fmt_s(v: float) -> str:
@@ -363,8 +374,52 @@ def plot_tracks(run: Run, out: str) -> str:
 TRACKS_SCENARIO = "fleet_warehouse_10"
 
 
+#: the A/B runs (one process): the default (timed) and --untimed; the energy cost on the
+#: warehouse, which deadlocked the rules alone (issue 19's note)
+AB_FLAGS: tuple[tuple[str, ...], ...] = ((), ("--untimed",))
+AB_EXTRA: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("fleet_warehouse_10", ("--cost", "length=1,energy=1")),
+    ("fleet_warehouse_10", ("--cost", "length=1,energy=1", "--untimed")),
+    ("fleet_warehouse_10", ("--paper",)),
+    ("fleet_warehouse_10", ("--paper", "--untimed")),
+)
+
+
+def ab_section(ab: Sequence[Run]) -> list[str]:
+    """Timing around the robots of higher priority against the peer rules alone."""
+    if not ab:
+        return []
+    lines = [
+        "## Timing around the robots of higher priority, against the rules alone",
+        "",
+        "Each robot times its reference around the shared trajectories of the moving robots of "
+        "higher priority (docs/fleet.md, \"Planning around the others\"); `--untimed` switches that "
+        "off, leaving the peer rules and moving aside (the policy before). One process each; "
+        "\"timings\" counts the timings searched and, in brackets, those with no safe timing (the "
+        "robot then ran untimed and made way).",
+        "",
+        "| scenario | run | robots | at goal | beside a held goal | under way at the end | "
+        "collisions robot-robot / robot-map | min separation m | makespan s | sum of arrivals s | "
+        "periods held by the peer rules | periods waited as timed | timings (none safe) | moved aside |",
+        "|" + "---|" * 14,
+    ]
+    for r in ab:
+        lines.append(
+            f"| {r.scenario} | {r.mode} | {r.robots} | {r.arrived} | {r.short} | {r.under_way} | "
+            f"{r.robot_collisions} / {r.map_collisions} | {r.min_sep:.3f} | {fmt_s(r.makespan)} | "
+            f"{fmt_s(r.sum_arrival)} | {r.peer_holds} | {r.timed_waits} | {r.timings} "
+            f"({r.timing_failures}) | {r.asides} |")
+    lines += [
+        "",
+        "- `--paper` rows: robots whose paper-mode planner finds no path fault at the start; they "
+        "count as neither arrived nor under way.",
+        "",
+    ]
+    return lines
+
+
 def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] = (),
-           out: str = "-", tracks_of: str = TRACKS_SCENARIO) -> str:
+           out: str = "-", tracks_of: str = TRACKS_SCENARIO, ab: Sequence[Run] = ()) -> str:
     """The Markdown report."""
     ok = [r for r in runs if r.arrived + r.short == r.robots and r.robot_collisions == 0 and
           r.map_collisions == 0]
@@ -412,6 +467,7 @@ def report(runs: Sequence[Run], central: Sequence[fleet_central.CentralResult] =
     ]
     if tracks:
         lines += [tracks, ""]
+    lines += ab_section(ab)
     lines += central_section(runs, central, plot_times(runs, central, out))
     return "\n".join(lines)
 
@@ -423,6 +479,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenario", action="append", metavar="NAME",
                     help="a scenario of maps/scenarios (repeatable; default: the fleet scenarios and case_b)")
     ap.add_argument("--no-realtime", action="store_true", help="skip the 5 Hz run (about 70 s)")
+    ap.add_argument("--no-ab", action="store_true",
+                    help="skip the runs with the timing switched off (--untimed) and the warehouse "
+                         "with an energy cost and in paper mode (about 10 s)")
     ap.add_argument("--no-central", action="store_true",
                     help="skip the centralised reference (fleet_central, about 2 min)")
     ap.add_argument("--tracks", default=TRACKS_SCENARIO, metavar="NAME",
@@ -447,6 +506,12 @@ def main(argv: list[str] | None = None) -> int:
                               file=sys.stderr)
             if not a.no_realtime and "fleet_warehouse_10" in names:
                 runs.append(run_scenario(amr_sim, "fleet_warehouse_10", True, 0.0, work, realtime=True))
+            ab: list[Run] = []
+            if not a.no_ab:
+                cases = [(n, f) for n in names for f in AB_FLAGS] + [c for c in AB_EXTRA if c[0] in names]
+                for n, f in cases:
+                    ab.append(run_scenario(amr_sim, n, False, 0.0, work, flags=f))
+                    print(f"{n}: {ab[-1].mode}: {ab[-1].arrived}/{ab[-1].robots} at goal", file=sys.stderr)
         central: list[fleet_central.CentralResult] = []
         if not a.no_central:
             for n in names:
@@ -455,7 +520,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{n}: centralised reference: makespan "
                       f"{fleet_central.fmt_s(best.makespan if best else None)} s "
                       f"({central[-1].seconds:.0f} s)", file=sys.stderr)
-        text = report(runs, central, a.out, a.tracks)
+        text = report(runs, central, a.out, a.tracks, ab)
     except (FleetBenchError, fleet_central.CentralError, sim.SimError, ValueError, OSError,
             subprocess.TimeoutExpired) as e:
         print(f"amr-fleet-bench: {e}", file=sys.stderr)
