@@ -240,9 +240,6 @@ static void replan(amr_mission_t *m, int16_t code, const char *why)
 /* --- fleet (docs/fleet.md) and map updates --- */
 typedef enum { PEER_GO = 0, PEER_HOLD, PEER_SHORT, PEER_YIELD_STILL } peer_rule_t;
 
-static bool off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const amr_traj_ref_t *next,
-                        float keep);
-
 /* What the peers allow for the step from here to next: go, hold (wait
  * where we are), or stop short of a goal a parked peer occupies. */
 static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr_traj_ref_t *next)
@@ -283,7 +280,7 @@ static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr
             rule = PEER_HOLD;
             other = other || !still_higher;
         } else if (!parked && p->id < cfg->robot_id && m->aside == AMR_MISSION_ASIDE_NONE &&
-                   d_next < cfg->yield_radius + reach && !off_its_way(m, p, next, keep) &&
+                   d_next < cfg->yield_radius + reach && !amr_mission_off_its_way(m, p, next, keep) &&
                    !amr_mission_scheduled_around(m, p)) {
             rule = PEER_HOLD; /* yield to a robot of higher priority on its way */
             other = other || !still_higher;
@@ -444,38 +441,6 @@ static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *
 /* --- moving aside (docs/fleet.md; amr/aside.h) --- */
 #define ASIDE_MAX_PATHS 3u /* peers' remaining paths kept off (each 256 B on the stack) */
 
-static bool moving_state(int8_t s)
-{
-    return s == (int8_t)AMR_MISSION_PLAN || s == (int8_t)AMR_MISSION_TRACK;
-}
-
-/* The remaining path of the peer of slot s, from its shared trajectory;
- * false when it shared none or one it could not have sent. */
-static bool peer_remaining(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t,
-                           float *xy, uint32_t *n)
-{
-    if (!hal_peer_traj_get(m->hal, s->id, t) ||
-        !amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
-                              m->cfg.peer_guard.v_max)) {
-        return false;
-    }
-    amr_aside_remaining(t, s->x, s->y, xy, n);
-    return true;
-}
-
-/* True when the peer of slot s shared a trajectory whose remaining path
- * keeps keep + its deviation from next: then there is no need to yield
- * to it (it waits aside, or passes elsewhere). */
-static bool off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const amr_traj_ref_t *next,
-                        float keep)
-{
-    hal_peer_traj_t t;
-    float xy[2 * AMR_SHARE_MAX_SAMPLES];
-    uint32_t n = 0;
-    return amr_peer_reach(&m->peers, s, m->ticks) == 0.0f && peer_remaining(m, s, &t, xy, &n) &&
-           amr_aside_polyline_dist(xy, n, next->x, next->y) >= keep + t.max_deviation + AMR_ASIDE_MARGIN;
-}
-
 /* Whether this robot makes way for the peer of slot s whose remaining path
  * passes within keep + dev of it: always when parked; when driving, for a
  * peer of higher priority whose own position is on this robot's way on
@@ -520,8 +485,8 @@ static void consider_aside(amr_mission_t *m, const hal_pose_t *pose)
         av.peer_xy[2 * av.n_peers + 1] = s->y;
         av.n_peers++;
         uint32_t n = 0;
-        if (!moving_state(s->state) || av.n_paths == ASIDE_MAX_PATHS ||
-            !peer_remaining(m, s, &t, paths[av.n_paths], &n)) {
+        if (!amr_mission_peer_moving(s->state) || av.n_paths == ASIDE_MAX_PATHS ||
+            !amr_mission_peer_remaining(m, s, &t, paths[av.n_paths], &n)) {
             continue;
         }
         float d = amr_aside_polyline_dist(paths[av.n_paths], n, pose->x, pose->y);
@@ -567,13 +532,13 @@ static void aside_release(amr_mission_t *m)
     for (uint32_t i = 0; i < m->peers.n; ++i) {
         s = m->peers.slot[i].id == m->aside_for ? &m->peers.slot[i] : s;
     }
-    bool gone = s == NULL || !moving_state(s->state);
+    bool gone = s == NULL || !amr_mission_peer_moving(s->state);
     if (!gone) {
         hal_peer_traj_t t;
         float xy[2 * AMR_SHARE_MAX_SAMPLES];
         uint32_t n = 0;
         /* passed the refuge, and not on its way to our goal */
-        gone = !peer_remaining(m, s, &t, xy, &n) ||
+        gone = !amr_mission_peer_remaining(m, s, &t, xy, &n) ||
                (amr_aside_polyline_dist(xy, n, m->goal[0], m->goal[1]) > cfg->yield_radius &&
                 !(amr_distf(xy[2 * n - 2], xy[2 * n - 1], m->real_goal[0], m->real_goal[1]) <
                   cfg->peer_separation + cfg->peer_margin));
@@ -586,7 +551,7 @@ static void aside_release(amr_mission_t *m)
     float keep = cfg->peer_separation + cfg->peer_margin;
     for (uint32_t i = 0; i < m->peers.n; ++i) {
         const amr_peer_slot_t *p = &m->peers.slot[i];
-        if (!moving_state(p->state) && amr_distf(p->x, p->y, m->real_goal[0], m->real_goal[1]) < keep) {
+        if (!amr_mission_peer_moving(p->state) && amr_distf(p->x, p->y, m->real_goal[0], m->real_goal[1]) < keep) {
             m->aside = AMR_MISSION_ASIDE_DONE;
             m->arrived_aside = true;
             set_state(m, AMR_MISSION_ARRIVED, "arrived aside: a parked peer holds the goal");

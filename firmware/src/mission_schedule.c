@@ -10,9 +10,38 @@
 #include "amr/schedule.h"
 #include "mission_telemetry.h"
 
-static bool moving(int8_t s)
+bool amr_mission_peer_moving(int8_t s)
 {
     return s == (int8_t)AMR_MISSION_PLAN || s == (int8_t)AMR_MISSION_TRACK;
+}
+
+/* The trajectory the peer of slot s shared last, when it could have sent it. */
+static bool peer_traj(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
+{
+    return hal_peer_traj_get(m->hal, s->id, t) &&
+           amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
+                                m->cfg.peer_guard.v_max);
+}
+
+bool amr_mission_peer_remaining(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t,
+                                float *xy, uint32_t *n)
+{
+    if (!peer_traj(m, s, t)) {
+        return false;
+    }
+    amr_aside_remaining(t, s->x, s->y, xy, n);
+    return true;
+}
+
+bool amr_mission_off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const amr_traj_ref_t *next,
+                             float keep)
+{
+    hal_peer_traj_t t;
+    float xy[2 * AMR_SHARE_MAX_SAMPLES];
+    uint32_t n = 0;
+    return amr_peer_reach(&m->peers, s, m->ticks) == 0.0f &&
+           amr_mission_peer_remaining(m, s, &t, xy, &n) &&
+           amr_aside_polyline_dist(xy, n, next->x, next->y) >= keep + t.max_deviation + AMR_ASIDE_MARGIN;
 }
 
 /* The shared trajectory of the peer of slot s, when it is one the robot
@@ -21,9 +50,7 @@ static bool moving(int8_t s)
  * way for a peer, that one has lower priority (it waits for it). */
 static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
 {
-    if (!moving(s->state) || !hal_peer_traj_get(m->hal, s->id, t) ||
-        !amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
-                              m->cfg.peer_guard.v_max)) {
+    if (!amr_mission_peer_moving(s->state) || !peer_traj(m, s, t)) {
         return false;
     }
     bool yielded_to = m->aside == AMR_MISSION_ASIDE_GOING && m->aside_for == s->id;

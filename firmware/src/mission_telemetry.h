@@ -19,6 +19,17 @@ void amr_mission_pub_tick(amr_mission_t *m, const hal_pose_t *pose);
  * robot's id, or were replays, jumps or clocks ahead). */
 void amr_mission_log_rejected(amr_mission_t *m, uint32_t own, uint32_t inconsistent);
 
+/* The peers' shared trajectories (mission_schedule.c): whether a mission
+ * state is a moving one; the remaining path of the peer of slot s from its
+ * shared trajectory (false when it shared none or one it could not have
+ * sent); whether that remaining path keeps keep + its deviation from next
+ * (no need to yield to it: it waits aside, or passes elsewhere). */
+bool amr_mission_peer_moving(int8_t s);
+bool amr_mission_peer_remaining(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t,
+                                float *xy, uint32_t *n);
+bool amr_mission_off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const amr_traj_ref_t *next,
+                             float keep);
+
 /* The reference's timing (mission_schedule.c): searched from the present
  * (m->t, heading theta) after extra_hold periods at rest, shared (TRAJ,
  * seq + 1) when publish or when it changed; checked each tracking period
