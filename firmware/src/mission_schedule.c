@@ -132,15 +132,20 @@ static uint32_t align_periods(amr_mission_t *m, float theta)
     return turn > 0.0f && w > 0.0f ? (uint32_t)ceilf(turn / w) : 0u;
 }
 
-/* The stations: the reference every period from m->t to its end. */
-static uint32_t stations(amr_mission_t *m, amr_sched_ws_t *ws)
+/* Stations: the reference every period from m->t to its end. */
+static uint32_t station_count(const amr_mission_t *m, float ts)
 {
-    const float ts = hal_period_s(m->hal), dur = m->traj.duration;
-    float rest = dur - m->t;
-    uint32_t n = rest > 0.0f ? (uint32_t)ceilf(rest / ts) + 1u : 1u;
+    float rest = m->traj.duration - m->t;
+    return rest > 0.0f ? (uint32_t)ceilf(rest / ts) + 1u : 1u;
+}
+
+/* The stations into the work area; false when they do not fit. */
+static bool stations(amr_mission_t *m, amr_sched_ws_t *ws, uint32_t n, float ts)
+{
+    const float dur = m->traj.duration;
     float *st = amr_sched_stations(ws, n);
     if (st == NULL) {
-        return 0u;
+        return false;
     }
     for (uint32_t k = 0; k < n; ++k) {
         float t = m->t + (float)k * ts;
@@ -149,7 +154,7 @@ static uint32_t stations(amr_mission_t *m, amr_sched_ws_t *ws)
         st[2u * k] = r.x;
         st[2u * k + 1u] = r.y;
     }
-    return n;
+    return true;
 }
 
 /* The untimed schedule: the reference as it runs, after the turn. */
@@ -178,20 +183,24 @@ static bool same_timing(const amr_sched_t *a, uint32_t ta, const amr_sched_t *b,
 void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish)
 {
     amr_sched_ws_t *ws = &m->planner.ws.sched;
+    const float ts = hal_period_s(m->hal);
     uint32_t hold = extra_hold + align_periods(m, theta);
-    uint32_t n_st = stations(m, ws);
+    hold = hold < 65535u ? hold : 65535u;
+    uint32_t n_st = station_count(m, ts);
     amr_sched_t s;
     amr_err_t err = AMR_ERR_CAPACITY;
     m->sched_key = constraints_key(m);
-    if (m->cfg.schedule && n_st > 0u) {
-        amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
-        uint32_t n_peers = gather(m, ws, n_st, peers);
-        err = amr_sched_plan(ws, n_st, hold > 65535u ? 65535u : hold, peers, n_peers, &s);
+    if (m->cfg.schedule) {
         m->schedules++;
+        if (stations(m, ws, n_st, ts)) {
+            amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
+            uint32_t n_peers = gather(m, ws, n_st, peers);
+            err = amr_sched_plan(ws, n_st, hold, peers, n_peers, &s);
+        }
     }
     if (err != AMR_OK) {
         m->sched_failures += m->cfg.schedule ? 1u : 0u;
-        untimed(&s, n_st > 0u ? n_st : 1u, hold > 65535u ? 65535u : hold);
+        untimed(&s, n_st, hold);
     }
     uint8_t mode = err == AMR_OK ? AMR_MISSION_SCHED_TIMED : AMR_MISSION_SCHED_UNTIMED;
     bool changed = publish || mode != m->sched_mode ||

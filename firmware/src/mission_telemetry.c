@@ -125,6 +125,7 @@ void amr_mission_pub_traj(amr_mission_t *m)
     }
     tr.max_deviation = worst;
     tr.making_way_for = m->aside == AMR_MISSION_ASIDE_GOING ? m->aside_for : -1;
+    tr.timed = m->sched_mode == AMR_MISSION_SCHED_TIMED ? 1 : 0;
     publish(m, "TRAJ", amr_msgs_traj_t_encode(m->msg, 0, (int)sizeof m->msg, &tr));
 }
 
