@@ -14,6 +14,8 @@
 #                 entries, ROS map_server maps) vs L*, A*, the octile optimum,
 #                 every path checked with shapely (docs/reports/planner_real_maps.md)
 #   make results  the paper's Tables 3-8 beside our runs (docs/reports/results.md)
+#   make reproduce  every claim of the paper tested in three settings, with a verdict
+#                 (docs/reproduction.md; the reference-curve section of maps/README.md)
 #   make robustness  Case A under plant faults (docs/reports/robustness.md)
 #   make target   the Cortex-M4F firmware images (build/cortex-m4)
 #   make test-target  the images under QEMU mps2-an386 against the host
@@ -181,6 +183,12 @@ demo: build
 	  for i, r in enumerate(d["robots"])))'
 	@mkdir -p out/demo/case_b
 	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_b.lcm --map maps/case_b.yaml --out out/demo/case_b >/dev/null
+	@echo
+	@echo "The five side by side (Figs. 6(a, b) and 19 for PSO, CPSO, MCPSO, FA, HFAMCPSO in paper mode, and the default planner):"
+	@$(PY) -m amrtools.reproduce figures --amr-sim $(AMR_SIM) --seeds 10 --work out/demo/five --out out/demo
+	@$(AMR_SIM) bench --scenario maps/scenarios/case_a.yaml --paper --algos pso,cpso,mcpso,fa,hfamcpso,ga,default \
+	  --seeds 10 --csv out/demo/case_a_bench.csv --md /dev/null
+	@$(PY) -m amrtools.amr_plot --bench out/demo/case_a_bench.csv --out out/demo
 	@echo "Figures and the LCM logs are in out/demo/ (Case B: out/demo/case_b/)"
 
 
@@ -195,6 +203,16 @@ quality: build
 
 results: build
 	$(PY) -m amrtools.make_results --amr-sim $(AMR_SIM) --out docs/reports/results.md
+
+# Every claim of the paper, >= 30 seeds per algorithm in each of three settings (as printed,
+# + clamp, our default planner), scipy statistics, a verdict per claim (amrtools.reproduce ->
+# docs/reproduction.md, figures in docs/img; rewrites the generated section of maps/README.md).
+REPRODUCE_SEEDS ?= 100
+reproduce: build
+	$(PY) -m amrtools.reproduce --amr-sim $(AMR_SIM) --seeds $(REPRODUCE_SEEDS) --jobs 2 \
+	  --out docs/reproduction.md
+
+.PHONY: reproduce
 
 # The planners on public maps (amrtools.bench_maps -> docs/reports/planner_real_maps.md),
 # about 15 min: every entry of the maps/movingai .scen files, random queries on

@@ -11,6 +11,12 @@ Figures written into --out (PNG), for one robot (channel prefix AMR0):
 - ``fig09_force_torque.png``  Fig. 9: force F and torque tau_a (WHEEL_CMD force, torque)
 - ``fig10_wheel_torques.png`` Fig. 10: wheel torques tau_R, tau_L (WHEEL_CMD tau_r, tau_l)
 
+Several logs (``amr_plot a.lcm b.lcm ...``, e.g. one ``amr_sim run --algo X`` per algorithm)
+are read as one: every PATH and CONVERGENCE of every log on the same figures, each log's runs
+after the previous one's. ``--bench CSV`` (``amr_sim bench --csv``, repeatable, with or
+without logs) writes ``bench_lengths.png``: per problem, the length of every solved run of each
+algorithm (a dot each, the median a bar) with its success count, the five side by side.
+
 For two or more robots the same figures are numbered as the paper's Case B,
 ``fig19a_paths.png``, ``fig19bc_convergence.png`` (one panel per robot),
 ``fig20_wheel_speeds.png`` .. ``fig23_wheel_torques.png``, with one line per robot.
@@ -414,6 +420,57 @@ def run_title_suffix(log: amrlog.AmrLog, sel: dict[str, amrlog.Run]) -> str:
     return (" - " + ", ".join(parts)) if parts else ""
 
 
+def merge_logs(logs: Sequence[amrlog.AmrLog]) -> amrlog.AmrLog:
+    """Several logs as one: each robot's channels and runs in the order of the logs."""
+    out = amrlog.AmrLog(path=" + ".join(lg.path for lg in logs))
+    for lg in logs:
+        out.channel_counts.update(lg.channel_counts)
+        out.undecoded.update(lg.undecoded)
+        out.records += lg.records
+        for ch, t in lg.channel_types.items():
+            out.channel_types.setdefault(ch, t)
+        for name, rl in lg.robots.items():
+            dst = out.robots.setdefault(name, amrlog.RobotLog(name=name))
+            for topic, recs in rl.channels.items():
+                dst.channels.setdefault(topic, []).extend(recs)
+            for run in rl.runs:
+                run.index = len(dst.runs)
+                dst.runs.append(run)
+    return out
+
+
+def read_bench(paths: Sequence[str]) -> dict[str, dict[str, list[float | None]]]:
+    """Bench CSV rows: problem -> algorithm -> length per run (None: not solved)."""
+    import csv  # noqa: PLC0415 - only for --bench
+    out: dict[str, dict[str, list[float | None]]] = {}
+    for path in paths:
+        with open(path, newline="", encoding="utf-8") as f:
+            for r in csv.DictReader(f):
+                runs = out.setdefault(r["problem"], {}).setdefault(r["algorithm"], [])
+                runs.append(float(r["length"]) if r.get("solved") == "1" else None)
+    return out
+
+
+def plot_bench(bench: dict[str, dict[str, list[float | None]]]) -> plt.Figure:
+    """Per problem, each algorithm's solved lengths (dots), their median (bar), success counts."""
+    fig, axes = plt.subplots(1, len(bench), figsize=(4.8 * len(bench), 4.2), squeeze=False)
+    for ax, (prob, algos) in zip(axes[0], bench.items()):
+        for i, (algo, runs) in enumerate(algos.items()):
+            ok = [v for v in runs if v is not None]
+            if ok:
+                jitter = np.linspace(-0.18, 0.18, len(ok)) if len(ok) > 1 else [0.0]
+                ax.plot(i + np.asarray(jitter), ok, "o", ms=3, alpha=0.7, color=algo_colour(algo))
+                ax.plot([i - 0.3, i + 0.3], [np.median(ok)] * 2, "-", lw=2, color=algo_colour(algo))
+            ax.annotate(f"{len(ok)}/{len(runs)}", (i, 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(0, -10), textcoords="offset points", ha="center", fontsize=8)
+        ax.set_xticks(range(len(algos)), [algo_label(a) for a in algos], rotation=30, fontsize=8)
+        ax.set_ylabel("length of solved runs (m)")
+        ax.set_title(f"{prob}: length per run (top: solved / runs)", fontsize=10)
+        ax.grid(True, color="0.85", lw=0.5)
+    fig.tight_layout()
+    return fig
+
+
 def make_figures(log: amrlog.AmrLog, out_dir: str, grid: Any, map_name: str | None, run: int | None,
                  dpi: int) -> tuple[list[str], list[str]]:
     """Write every figure the log supports; returns (files written, notes on skipped figures)."""
@@ -473,7 +530,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                     "robot. Prints the files written.",
         epilog="Time series use simulated time (msg.utime). Paths and cost curves come from "
                "every run in the log, time series and the driven trajectory from --run.")
-    ap.add_argument("log", help="LCM log file (amr_sim run --log, or lcm-logger)")
+    ap.add_argument("log", nargs="*", help="LCM log files (amr_sim run --log, or "
+                    "lcm-logger); several are drawn together")
+    ap.add_argument("--bench", action="append", default=[], metavar="CSV",
+                    help="an amr_sim bench --csv file: bench_lengths.png (repeatable)")
     ap.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     ap.add_argument("--map", metavar="YAML", default=None,
                     help="ROS map_server YAML to draw under the paths (without it the path "
@@ -485,14 +545,37 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--dpi", type=int, default=150, help="resolution of the PNGs (default 150)")
     amrlog.add_lcmtypes_argument(ap)
     args = ap.parse_args(argv)
+    if not args.log and not args.bench:
+        ap.error("give a log, or --bench CSV")
     try:
-        log = amrlog.load(args.log, args.lcmtypes)
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as exc:
+        print(f"{PROG}: error: --out: cannot create '{args.out}': {exc.strerror}", file=sys.stderr)
+        return 1
+    written: list[str] = []
+    if args.bench:
+        try:
+            bench = read_bench(args.bench)
+        except (OSError, KeyError, ValueError) as exc:
+            print(f"{PROG}: error: --bench: {exc}", file=sys.stderr)
+            return 1
+        if not bench:
+            print(f"{PROG}: error: --bench: no rows", file=sys.stderr)
+            return 1
+        save(plot_bench(bench), args.out, "bench_lengths.png", written, args.dpi)
+    if not args.log:
+        for path in written:
+            print(path)
+        return 0
+    try:
+        log = merge_logs([amrlog.load(p, args.lcmtypes) for p in args.log])
     except amrlog.AmrLogError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 1
     amrlog.warn_undecoded(log, PROG)
     if not log.robots:
-        print(f"{PROG}: error: {args.log}: no amr_msgs messages in the log", file=sys.stderr)
+        print(f"{PROG}: error: {' '.join(args.log)}: no amr_msgs messages in the log",
+              file=sys.stderr)
         return 1
     grid = None
     if args.map:
@@ -501,14 +584,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         except Exception as exc:  # noqa: BLE001 - OSError, ValueError, YAMLError: one line
             print(f"{PROG}: error: --map: {exc}", file=sys.stderr)
             return 1
-    try:
-        os.makedirs(args.out, exist_ok=True)
-    except OSError as exc:
-        print(f"{PROG}: error: --out: cannot create '{args.out}': {exc.strerror}", file=sys.stderr)
-        return 1
-    written, notes = make_figures(log, args.out, grid,
-                                  os.path.basename(args.map) if args.map else None,
-                                  args.run, args.dpi)
+    files, notes = make_figures(log, args.out, grid,
+                                os.path.basename(args.map) if args.map else None,
+                                args.run, args.dpi)
+    written += files
     for n in notes:
         print(f"{PROG}: {n}", file=sys.stderr)
     for path in written:
