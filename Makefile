@@ -2,7 +2,9 @@
 # apt packages, the project .venv, configure, build. Re-runs are quick.
 #
 #   make demo     plan Case A with the paper's five optimizers, print Table 3,
-#                 drive Case A, run Case B with both robots; figures in out/demo
+#                 drive Case A, run Case B with both robots; figures in out/demo, with
+#                 the five side by side (fig06a_five, fig06b_five, fig19a_five, fig19bc_five,
+#                 bench_lengths)
 #   make test     every test: ctest suites (release, ASan+UBSan, and with the
 #                 small capacities of tests/config/small_config.h), fuzzers
 #                 briefly, the firmware under QEMU against the host, pytest

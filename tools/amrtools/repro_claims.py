@@ -190,7 +190,10 @@ def cell_of(data: Data, c: Claim, s: str) -> Cell:
         k = sum(1 for i in its if i <= CONV_BY)
         w = st.wilson(k, len(its))
         if not its:
-            return Cell(f"no paths in {len(plans)} runs", extra={"k": 0, "n": 0, "w": w})
+            what = "the swarm stage does not run" if any(p.get("success") for p in plans) \
+                else "no paths"
+            return Cell(f"{what} ({len(plans)} runs)", extra={"k": 0, "n": 0, "w": w,
+                                                               "why": what})
         return Cell(f"{k}/{len(its)} paths by it. {CONV_BY} [{w.lo:.0%}, {w.hi:.0%}]; median it. "
                     f"{fmt(st.median_ci(its), 0)} ({len(plans)} runs)",
                     extra={"k": k, "n": len(its), "w": w})
@@ -222,7 +225,7 @@ def decide(c: Claim, cell: Cell) -> st.Outcome:
     if c.kind == "converge":
         n, w = cell.extra["n"], cell.extra["w"]
         if n == 0:
-            return st.Outcome(st.UNTESTABLE, "no run found a path (or the swarm did not run)")
+            return st.Outcome(st.UNTESTABLE, cell.extra.get("why", "no paths"))
         if w.lo > 0.5:
             return st.Outcome(st.REPRODUCED, f"Wilson lower bound {w.lo:.0%} > 50%")
         return st.Outcome(st.NOT_REPRODUCED, f"{cell.extra['k']}/{n} by iteration {CONV_BY}, "
@@ -248,7 +251,7 @@ def evaluate(data: Data, curves: list[repro_curves.CurveFacts]) -> list[Result]:
     results = []
     cells: dict[str, dict[str, Cell]] = {}
     for c in CLAIMS:
-        if c.kind in ("untestable", "curve"):
+        if c.kind in ("untestable", "curve") or c.problem not in data.problems:
             continue
         cells[c.cid] = {s.key: cell_of(data, c, s.key) for s in SETTINGS}
     for s in SETTINGS:
@@ -261,6 +264,10 @@ def evaluate(data: Data, curves: list[repro_curves.CurveFacts]) -> list[Result]:
             continue
         if c.kind == "untestable":
             results.append(Result(c, {}, st.Outcome(st.UNTESTABLE, c.why)))
+            continue
+        if c.cid not in cells:
+            results.append(Result(c, {}, st.Outcome(st.UNTESTABLE, f"{c.problem} was not run "
+                                                    "(--scenarios)")))
             continue
         cs = cells[c.cid]
         for cell in cs.values():

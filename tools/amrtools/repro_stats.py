@@ -230,4 +230,4 @@ def overall(per_setting: dict[str, Outcome], paper_settings: Sequence[str]) -> O
         return Outcome(REPRODUCED, "in setting " + ", ".join(yes))
     if got and all(o.verdict == UNTESTABLE for o in got.values()):
         return Outcome(UNTESTABLE, next(iter(got.values())).why)
-    return Outcome(NOT_REPRODUCED, "in no setting of the paper's algorithm")
+    return Outcome(NOT_REPRODUCED, " / ".join(f"{s}: {o.why}" for s, o in got.items()))
