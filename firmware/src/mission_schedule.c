@@ -192,10 +192,15 @@ void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bo
     m->sched_key = constraints_key(m);
     if (m->cfg.schedule) {
         m->schedules++;
-        if (stations(m, ws, n_st, ts)) {
+        uint32_t n_peers = 0;
+        if (m->peers.n > 0u && stations(m, ws, n_st, ts)) {
             amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
-            uint32_t n_peers = gather(m, ws, n_st, peers);
-            err = amr_sched_plan(ws, n_st, hold, peers, n_peers, &s);
+            n_peers = gather(m, ws, n_st, peers);
+            err = n_peers > 0u ? amr_sched_plan(ws, n_st, hold, peers, n_peers, &s) : AMR_OK;
+        }
+        if (m->peers.n == 0u || (err == AMR_OK && n_peers == 0u)) {
+            err = AMR_OK; /* nobody to time around: the reference as it runs */
+            untimed(&s, n_st, hold);
         }
     }
     if (err != AMR_OK) {

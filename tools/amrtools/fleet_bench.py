@@ -18,6 +18,12 @@ motors' limit. One more row runs fleet_warehouse_10 as ten processes at
 5 Hz of wall time (--realtime) and counts the periods that ran late and the
 STATEs lost (lock-step waits that timed out).
 
+Timing against the rules alone: each scenario once more in one process with --untimed
+(no timing around the robots of higher priority: the peer rules and moving aside alone), and
+the warehouse with an energy cost and in paper mode both ways: the periods robots were held
+by the peer rules, the periods they waited as timed, the timings searched and those with no
+safe timing (docs/fleet.md, "Planning around the others").
+
 Against a centralised reference (tools/amrtools/fleet_central.py, whose text says exactly
 how it plans and what it ignores): per scenario, prioritised space-time planning with full
 knowledge in one process, several priority orders, the best reported with its order; every
