@@ -88,6 +88,7 @@ static json_t *plan_json(const options_t *o, const host_result_t *r, bool histor
     jset(j, "algorithm", jstr(o->algo));
     jset(j, "seed", json_integer(req->seed));
     jset(j, "paper", json_boolean(req->paper));
+    jset(j, "set", o->set.text[0] != '\0' ? jstr(o->set.text) : json_null());
     jset(j, "success", json_boolean(r->success));
     jset(j, "length", jreal((double)r->length));
     jset(j, "waypoints", jpoints(r->path, r->n));

@@ -214,6 +214,7 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     sim_drop_init(&w->drop, o->peer_drop, o->faults.hal.seed);
     w->realtime = o->realtime;
     w->untimed = o->untimed;
+    w->set_text = o->set.text;
     float max_time = o->max_time > 0.0f ? o->max_time : scn_path != NULL ? SCENARIO_MAX_TIME : RUN_MAX_TIME;
     w->max_ticks = (uint32_t)(max_time / AMR_CONTROL_PERIOD_S);
     /* telemetry: one LCM handle and one log for the robots of this process */

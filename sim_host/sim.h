@@ -112,6 +112,7 @@ typedef struct {
     sim_drop_t drop;
     bool realtime;           /* --realtime: one period per Ts of wall time */
     bool untimed;            /* --untimed: the missions' schedule switched off */
+    const char *set_text;    /* --set as given ("" when none) */
     uint32_t late_periods;   /* --realtime: periods that ended after their time */
     uint32_t max_ticks;      /* periods before the loop gives up */
     uint32_t ticks;          /* periods that passed */

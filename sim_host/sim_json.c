@@ -54,6 +54,7 @@ json_t *sim_robot_json(const sim_world_t *w, const sim_robot_t *r)
     jset(o, "algorithm", jstr(amr_algo_name(r->cfg.plan.algo)));
     jset(o, "seed", json_integer(m->cfg.plan.seed));
     jset(o, "paper", json_boolean(m->cfg.plan.paper));
+    jset(o, "set", w->set_text != NULL && w->set_text[0] != '\0' ? jstr(w->set_text) : json_null());
     jset(o, "start", jpair((double)r->start[0], (double)r->start[1]));
     jset(o, "goal", jpair((double)r->goal[0], (double)r->goal[1]));
     json_t *pose = jpair((double)r->hal.pose.x, (double)r->hal.pose.y);

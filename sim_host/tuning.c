@@ -203,10 +203,17 @@ bool host_set_parse(host_set_t *s, const char *opt, const char *v, bool run_cmd,
             return false;
         }
         if (p[n] == '\0') {
-            return true;
+            break;
         }
         p += n + 1;
     }
+    size_t used = strlen(s->text);
+    if (used + (used > 0) + strlen(v) >= sizeof s->text) {
+        snprintf(msg, len, "%s: longer than %u characters in all", opt, (unsigned)sizeof s->text - 1u);
+        return false;
+    }
+    snprintf(s->text + used, sizeof s->text - used, "%s%s", used > 0 ? "," : "", v);
+    return true;
 }
 
 bool host_set_resolve(const host_set_t *s, bool paper, amr_tuning_t *out)

@@ -19,6 +19,7 @@ typedef struct {
     uint32_t mask;       /* bit i: the i-th name was given */
     uint16_t waypoints;  /* K; 0 when not given */
     bool eq5_printed;    /* run: the plant turns by (v_l - v_r) Ts / L */
+    char text[256];      /* every --set value as given, joined by ',' (the JSON's "set") */
 } host_set_t;
 
 /* Parses one --set value (opt is the option as typed) into s: false with

@@ -413,10 +413,12 @@ static int do_plan(const fw_args_t *a)
 
 /* The instructions of a run: the plan, and per control step the step, the
  * telemetry it sent (framing and the UART, which a real board would hand
- * to DMA) and the control without it. */
+ * to DMA) and the control without it; apart, the tracking steps that timed
+ * the reference and shared it (TRAJ: the first after each plan, and any
+ * re-timing), planning work that runs inside a period. */
 typedef struct {
-    uint64_t plan, step_sum, step_max, send_sum, ctl_max;
-    uint32_t steps;
+    uint64_t plan, step_sum, step_max, send_sum, ctl_max, share_max;
+    uint32_t steps, share_steps;
 } run_insn_t;
 
 /* The run's summary lines ("run", "insn"), its path and the budget. */
@@ -457,6 +459,8 @@ static void print_run(const fw_args_t *a, const amr_drive_t *drive, const run_in
     kv_u64(&l, "send_mean", in->steps ? in->send_sum / in->steps : 0u);
     kv_u64(&l, "control_mean", in->steps ? (in->step_sum - in->send_sum) / in->steps : 0u);
     kv_u64(&l, "control_max", in->ctl_max);
+    kv_u32(&l, "share_steps", in->share_steps);
+    kv_u64(&l, "share_max", in->share_max);
     sh_line_flush(&l);
     print_path(&g_mission.plan);
     print_budget();
@@ -488,7 +492,7 @@ static int do_run(const fw_args_t *a)
         /* start aligned with the path, as amr_sim run does without --heading */
         hal_cm_set_pose(&g_hal, g_hal.pose.x, g_hal.pose.y, th);
     }
-    run_insn_t in = {plan_insn, 0, 0, 0, 0, 0};
+    run_insn_t in = {plan_insn, 0, 0, 0, 0, 0, 0, 0};
     bool ticking = amr_drive_period_passes(&drive) && hal_wait_tick(&g_hal) == AMR_OK;
     if (ticking) {
         amr_drive_settle(&drive, &g_mission, g_hal.pose.x, g_hal.pose.y);
@@ -496,10 +500,14 @@ static int do_run(const fw_args_t *a)
     while (ticking && amr_drive_under_way(&drive)) {
         uint64_t s0 = hal_cm_cycles(&g_hal), send0 = g_hal.send_cycles;
         amr_mission_state_t prev = drive.st;
+        uint32_t trajs = g_mission.trajs;
         amr_drive_step(&drive, &g_mission);
         uint64_t d = (hal_cm_cycles(&g_hal) - s0) * INSN_PER_CYCLE;
         uint64_t ds = (g_hal.send_cycles - send0) * INSN_PER_CYCLE;
-        if (prev == AMR_MISSION_TRACK && drive.st == AMR_MISSION_TRACK) {
+        if (prev == AMR_MISSION_TRACK && g_mission.trajs != trajs) {
+            in.share_max = d > in.share_max ? d : in.share_max; /* timed and shared: planning */
+            ++in.share_steps;
+        } else if (prev == AMR_MISSION_TRACK && drive.st == AMR_MISSION_TRACK) {
             in.step_sum += d; /* control steps only: a replan is a plan */
             in.step_max = d > in.step_max ? d : in.step_max;
             in.send_sum += ds;

@@ -206,7 +206,7 @@ def run_scenario(amr_sim: str, name: str, processes: bool, drop: float, work: st
     arrivals = [r["arrival_s"] for r in robots if r["state"] == "arrived"]
     mode = ("one process" if not processes else f"{len(ids)} processes") + \
         (f", {drop:.0%} dropped" if drop > 0 else "") + (", 5 Hz" if realtime else "") + \
-        "".join(f", {f}" for f in flags)
+        (", " + " ".join(flags) if flags else "")
     return Run(
         scenario=name, mode=mode, robots=len(robots),
         arrived=sum(r["state"] == "arrived" and not r["arrived_short"] and not r["arrived_aside"]

@@ -32,6 +32,7 @@ FLASH_BUDGET = 128 * 1024
 RAM_BUDGET = 64 * 1024
 PLAN_BUDGET = 150_000_000
 STEP_BUDGET = 5_000
+PERIOD_BUDGET = 33_600_000  # 168 MHz x Ts (0.2 s): what one period allows
 ALGOS = ("pso", "cpso", "mcpso", "fa", "hfamcpso")
 
 
@@ -171,6 +172,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"| Case A plan, HFAMCPSO default pipeline, median of {len(hf_default[2])} ({hf_default[3]} found a path) | 150 M | {fmt(statistics.median(hf_default[2]))} | {mark(statistics.median(hf_default[2]) <= PLAN_BUDGET)} |",
         f"| 256 x 256 plan (warehouse_256), default pipeline, median of {len(wh_default[2])} ({wh_default[3]} found a path) | 150 M | {fmt(statistics.median(wh_default[2]))} | {mark(statistics.median(wh_default[2]) <= PLAN_BUDGET)} |",
         f"| control step on Case A, mean / max over {ins['control_steps']} steps | 5,000 | {int(ins['control_mean']):,} / {int(ins['control_max']):,} | {mark(int(ins['control_max']) <= STEP_BUDGET)} |",
+        f"| a tracking step that timed the reference and shared it (TRAJ), max over {ins['share_steps']} | 168 MHz x Ts = 33.6 M | {int(ins['share_max']):,} | {mark(int(ins['share_max']) <= PERIOD_BUDGET)} |",
         f"| the same step with its telemetry framed (CRC-16) and written to the UART | 5,000 | {int(ins['step_mean']):,} / {int(ins['step_max']):,} | {mark(int(ins['step_max']) <= STEP_BUDGET)} |",
         "",
         "The control step is one `amr_mission_step` while tracking: pose, reference, drift and peer",
@@ -178,7 +180,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         "LCM encoding of its STATE and WHEEL_CMD messages. The second row adds what the port does with",
         "those two messages: the frame's CRC-16 and the bytes written to the UART by polling (about",
         "160 bytes, some 20 instructions a byte); a DMA transfer would take the writing off the",
-        "processor, not the CRC. Paper-mode plans usually find no collision-free path on Case A (the",
+        "processor, not the CRC. The first tracking step after a plan (and any step that times the",
+        "reference anew) also times the reference around the fleet and shares it on TRAJ (docs/fleet.md,",
+        "\"Planning around the others\"): planning work, measured apart and held against the period",
+        "(168 MHz x 0.2 s = 33.6 M instructions); the control-step rows are the other tracking steps.",
+        "Paper-mode plans usually find no collision-free path on Case A (the",
         "optimizer as printed), so their count measures the paper's budget, not a usable plan.",
         f"The link itself enforces the flash and RAM budgets (`hal/ports/cortex_m/mps2_an386.ld`).",
         "",

@@ -129,3 +129,13 @@ def test_eq5_printed_drives_the_wrong_way(amr_sim):
     assert good["success"] and good["state"] == "arrived"
     assert not bad["success"]
     assert run("--set", "eq5=corrected") == good or run("--set", "eq5=corrected")["success"]
+
+
+def test_the_json_says_what_was_set(amr_sim) -> None:
+    """plan and run echo --set as given (every --set joined by ','), null without it."""
+    assert plan(amr_sim, "--paper", "--iterations", "5")["set"] is None
+    d = plan(amr_sim, "--paper", "--iterations", "5", "--set", "vmax=0.2", "--set", "walls=stop,r1=0.9")
+    assert d["set"] == "vmax=0.2,walls=stop,r1=0.9" and d["paper"] is True
+    r = sim(amr_sim, "run", *CASE_A, "--lcm-url", "none", "--set", "alpha=0.5")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["set"] == "alpha=0.5"

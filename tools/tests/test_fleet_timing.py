@@ -140,8 +140,9 @@ def test_the_check_sees_a_crossing() -> None:
 
 
 def test_energy_cost_warehouse_arrives(amr_sim: str, tmp_path) -> None:
-    """The failure issue 19's note left open: ten robots with an energy cost deadlocked under
-    the peer rules alone (2 of 10 arrived); timed, every robot arrives, with no collision."""
+    """The failure issue 19's note left open: ten robots with an energy cost deadlocked with
+    the policy before the timing (commit c1d788f: 2 of 10 arrived, 9021 periods held); now
+    every robot arrives, with no collision."""
     out = run(amr_sim, "fleet_warehouse_10", str(tmp_path / "e.lcm"), "--cost", "length=1,energy=1")
     assert out["success"] and out["obstacle_collision_free"]
     assert all(r["state"] == "arrived" for r in out["robots"])
