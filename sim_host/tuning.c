@@ -212,7 +212,10 @@ bool host_set_parse(host_set_t *s, const char *opt, const char *v, bool run_cmd,
         snprintf(msg, len, "%s: longer than %u characters in all", opt, (unsigned)sizeof s->text - 1u);
         return false;
     }
-    snprintf(s->text + used, sizeof s->text - used, "%s%s", used > 0 ? "," : "", v);
+    if (used > 0) {
+        s->text[used++] = ',';
+    }
+    memcpy(s->text + used, v, strlen(v) + 1u); /* fits: checked above */
     return true;
 }
 

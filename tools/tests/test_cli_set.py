@@ -23,11 +23,15 @@ def _root():
     return str(pathlib.Path(__file__).resolve().parents[2])
 
 
-def plan(amr_sim, *args):
+def plan(amr_sim, *args, keep_set: bool = False):
+    """The plan's JSON without its time (and, unless keep_set, the echo of --set: the
+    comparisons are of what was planned)."""
     r = sim(amr_sim, "plan", *CASE_A, *args)
     assert r.returncode in (0, 2), r.stderr
     d = json.loads(r.stdout)
     d.pop("plan_ms", None)
+    if not keep_set:
+        d.pop("set", None)
     return d
 
 
@@ -133,8 +137,9 @@ def test_eq5_printed_drives_the_wrong_way(amr_sim):
 
 def test_the_json_says_what_was_set(amr_sim) -> None:
     """plan and run echo --set as given (every --set joined by ','), null without it."""
-    assert plan(amr_sim, "--paper", "--iterations", "5")["set"] is None
-    d = plan(amr_sim, "--paper", "--iterations", "5", "--set", "vmax=0.2", "--set", "walls=stop,r1=0.9")
+    assert plan(amr_sim, "--paper", "--iterations", "5", keep_set=True)["set"] is None
+    d = plan(amr_sim, "--paper", "--iterations", "5", "--set", "vmax=0.2", "--set", "walls=stop,r1=0.9",
+             keep_set=True)
     assert d["set"] == "vmax=0.2,walls=stop,r1=0.9" and d["paper"] is True
     r = sim(amr_sim, "run", *CASE_A, "--lcm-url", "none", "--set", "alpha=0.5")
     assert r.returncode == 0, r.stderr
