@@ -13,7 +13,8 @@
 
 enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
-    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET, O_ROBOT,
+    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET,
+    O_ROBOT_MODEL, O_ROBOT,
     O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
@@ -51,6 +52,7 @@ static const opt_def_t k_opts[] = {
     {"memory", required_argument, O_MEMORY, P | D | R | B},
     {"seeds", required_argument, O_SEEDS, D | B},
     {"scenario", required_argument, O_SCENARIO, R | B},
+    {"robot-model", required_argument, O_ROBOT_MODEL, R | B},
     {"robot", required_argument, O_ROBOT, R},
     {"max-time", required_argument, O_MAX_TIME, R},
     {"peer-timeout", required_argument, O_PEER_TIMEOUT, R},
@@ -170,6 +172,7 @@ static bool read_problem(int id, const char *opt, const char *v, host_cmd_t cmd,
         o->scenario[o->n_scenarios++] = v;
         return true;
     case O_SET: return host_set_parse(&o->set, opt, v, cmd == CMD_RUN, msg, len);
+    case O_ROBOT_MODEL: o->robot_model = v; return true; /* loaded by run and bench */
     default: break;
     }
     snprintf(msg, len, "%s: not an option of this command", opt);

@@ -39,6 +39,7 @@ typedef struct {
     /* --scenario: run takes one, bench any number */
     const char *scenario[OPT_MAX_FILES];
     uint32_t n_scenarios;
+    const char *robot_model; /* --robot-model FILE (run, bench), NULL when not given */
     /* run */
     int32_t robot;           /* --robot ID, -1 when not given */
     float max_time;          /* s; 0 when not given */

@@ -171,9 +171,28 @@ static int add_robots(sim_world_t *w, const amr_scenario_t *scn, const options_t
     return -1;
 }
 
+/* The robots' description: --robot-model, else the scenario's
+ * robot_model, else the built-in (the paper's robot); --cost's objective
+ * gets its body and limits. -1 or the exit status. */
+static int robot_model(sim_world_t *w, const amr_scenario_t *scn, options_t *o)
+{
+    char msg[MSG_LEN];
+    const char *file = o->robot_model != NULL ? o->robot_model
+                       : scn->robot_model[0] != '\0' ? scn->robot_model : NULL;
+    if (file == NULL) {
+        host_robot_builtin(&w->robot_model);
+    } else if (host_robot_load(file, &w->robot_model, msg, sizeof msg) != AMR_OK) {
+        return usage_error(msg);
+    }
+    if (o->have_cost) {
+        amr_objective_set_robot(&o->objective, &w->robot_model.model);
+    }
+    return -1;
+}
+
 /* The world of the options: its map, robots, events and telemetry; -1 or
  * the exit status. */
-static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
+static int setup(sim_world_t *w, amr_scenario_t *scn, options_t *o)
 {
     char msg[MSG_LEN];
     const char *scn_path = o->n_scenarios > 0 ? o->scenario[0] : NULL;
@@ -181,13 +200,20 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
         if (amr_scenario_load(scn_path, scn, msg, sizeof msg) != AMR_OK) {
             return usage_error(msg);
         }
-        /* the starts again at a --clearance wider than the file's */
-        if (o->have_clearance && amr_scenario_check_starts(scn, scn_path, o->req.clearance, msg,
-                                                           sizeof msg) != AMR_OK) {
-            return usage_error(msg);
-        }
     } else {
         one_robot(o, scn);
+    }
+    int rc = robot_model(w, scn, o);
+    if (rc >= 0) {
+        return rc;
+    }
+    /* the starts again at a --clearance wider than the file's, or for
+     * another body than the paper robot's */
+    const amr_robot_params_t *body = &w->robot_model.model.body;
+    if (scn_path != NULL &&
+        amr_scenario_check_body(scn, scn_path, o->have_clearance ? o->req.clearance : scn->clearance,
+                                body, msg, sizeof msg) != AMR_OK) {
+        return usage_error(msg);
     }
     bool found = o->robot < 0;
     for (uint32_t i = 0; i < scn->n_robots; ++i) {
@@ -204,9 +230,7 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, const options_t *o)
     w->map_name = scn->map_path;
     w->name = scn->name;
     w->clearance = o->have_clearance || scn_path == NULL ? o->req.clearance : scn->clearance;
-    amr_robot_params_t body;
-    amr_robot_params_paper(&body);
-    w->separation = amr_robot_separation(w->clearance, &body);
+    w->separation = amr_robot_separation(w->clearance, body);
     w->events = scn->event;
     w->n_events = scn->n_events;
     w->only = o->robot;
@@ -258,6 +282,7 @@ int cmd_run(int argc, char **argv)
             sim_telemetry_json(&w, j);
             jset(j, "wall_ms", jreal(w.wall_ms));
         }
+        jset(j, "robot_model", host_robot_json(&w.robot_model));
         rc = sim_world_success(&w) ? EXIT_SUCCESS : EXIT_NOPATH;
         if (json_print_stdout(j) != EXIT_SUCCESS) {
             rc = EXIT_FAILURE; /* its line is out */

@@ -31,35 +31,6 @@
 /* ------------------------------------------------------------------ */
 /* Values and sequences                                                */
 
-/* The number in scalar ev (deleted here): finite, and finite as a float.
- * sh receives the text, for the caller's own range messages. */
-static amr_err_t scalar_number(const yaml_ev_t *c, yaml_event_t *ev, const char *label,
-                               double *out, host_shown_t *sh)
-{
-    double v = 0.0;
-    char field[160];
-    snprintf(field, sizeof field, "field '%s'", label);
-    amr_err_t rc = yaml_ev_number(c, ev, field, &v, sh);
-    yaml_event_delete(ev);
-    if (rc != AMR_OK) {
-        return rc;
-    }
-    if (!host_fits_float(v)) {
-        return host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is out of range",
-                         c->path, label, sh->s);
-    }
-    *out = v;
-    return AMR_OK;
-}
-
-/* A number (see scalar_number) from the next event. */
-static amr_err_t get_number(yaml_ev_t *c, const char *label, double *out, host_shown_t *sh)
-{
-    yaml_event_t ev;
-    amr_err_t rc = yaml_ev_get_scalar(c, label, "a number", &ev);
-    return rc != AMR_OK ? rc : scalar_number(c, &ev, label, out, sh);
-}
-
 /* Reads one element of a sequence, whose first event is ev (deleted here),
  * as element `index`; ctx is the caller's state. */
 typedef amr_err_t (*element_parser_t)(yaml_ev_t *c, yaml_event_t *ev, uint32_t index, void *ctx);
@@ -106,7 +77,7 @@ static amr_err_t vector_element(yaml_ev_t *c, yaml_event_t *ev, uint32_t index, 
     }
     snprintf(elem, sizeof elem, "%s[%lu]", vec->label, (unsigned long)index);
     amr_err_t rc = yaml_ev_as_scalar(c, ev, elem, "a number");
-    rc = rc != AMR_OK ? rc : scalar_number(c, ev, elem, &vec->v[index], &sh);
+    rc = rc != AMR_OK ? rc : yaml_ev_scalar_float(c, ev, elem, &vec->v[index], &sh);
     double b = vec->bound[index];
     if (rc == AMR_OK && !(vec->v[index] >= -b && vec->v[index] <= b)) {
         rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is out of range [%g, %g]",
@@ -174,48 +145,7 @@ static amr_err_t get_int(yaml_ev_t *c, const char *label, long lo, long hi, long
     return AMR_OK;
 }
 
-/* A string of 1..cap-1 bytes without control characters, not YAML's null
- * (cap 0: any scalar, ignored). */
-static amr_err_t get_string(yaml_ev_t *c, const char *label, char *buf, size_t cap)
-{
-    yaml_event_t ev;
-    host_shown_t sh;
-    amr_err_t rc = yaml_ev_get_scalar(c, label, "a string", &ev);
-    if (rc != AMR_OK || cap == 0) {
-        if (rc == AMR_OK) {
-            yaml_event_delete(&ev);
-        }
-        return rc;
-    }
-    const char *s = (const char *)ev.data.scalar.value;
-    size_t len = ev.data.scalar.length;
-    host_show(&sh, s, len);
-    bool null = ev.data.scalar.style == YAML_PLAIN_SCALAR_STYLE &&
-                (strcmp(s, "~") == 0 || strcmp(s, "null") == 0 || strcmp(s, "Null") == 0 ||
-                 strcmp(s, "NULL") == 0);
-    if (len == 0) {
-        rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value is empty", c->path, label);
-    } else if (null) {
-        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
-                       "%s: field '%s': value '%s' is null, expected a string", c->path, label,
-                       sh.s);
-    } else if (len >= cap) {
-        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
-                       "%s: field '%s': value '%s' is longer than %lu bytes", c->path, label, sh.s,
-                       (unsigned long)(cap - 1));
-    } else if (host_has_control(s, len)) {
-        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
-                       "%s: field '%s': value '%s' contains a control character", c->path, label,
-                       sh.s);
-    } else {
-        memcpy(buf, s, len);
-        buf[len] = '\0';
-    }
-    yaml_event_delete(&ev);
-    return rc;
-}
-
-static float to_float(double v) /* v already checked by get_number */
+static float to_float(double v) /* v already checked by yaml_ev_get_float */
 {
     return (float)v;
 }
@@ -277,7 +207,7 @@ static amr_err_t robot_field(yaml_ev_t *c, int field, const char *label, void *c
         break;
     case R_PLANNER:
     default:
-        rc = get_string(c, label, r->planner, sizeof r->planner);
+        rc = yaml_ev_get_string(c, label, r->planner, sizeof r->planner);
         break;
     }
     return rc;
@@ -351,7 +281,7 @@ static amr_err_t event_field(yaml_ev_t *c, int field, const char *label, void *c
     amr_err_t rc;
     switch (field) {
     case E_T:
-        rc = get_number(c, label, dst->t, dst->t_text);
+        rc = yaml_ev_get_float(c, label, dst->t, dst->t_text);
         if (rc == AMR_OK && !(*dst->t >= 0.0)) {
             rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' must be >= 0",
                            c->path, label, dst->t_text->s);
@@ -497,9 +427,9 @@ static amr_err_t skip_paper(yaml_ev_t *c)
 /* ------------------------------------------------------------------ */
 /* Top level                                                           */
 
-enum { T_NAME, T_DESCRIPTION, T_MAP, T_CLEARANCE, T_ROBOTS, T_EVENTS, T_PAPER, T_COUNT };
+enum { T_NAME, T_DESCRIPTION, T_MAP, T_ROBOT_MODEL, T_CLEARANCE, T_ROBOTS, T_EVENTS, T_PAPER, T_COUNT };
 static const char *const top_fields[T_COUNT] = {
-    "name", "description", "map", "clearance", "robots", "events", "paper",
+    "name", "description", "map", "robot_model", "clearance", "robots", "events", "paper",
 };
 
 /* map relative to the scenario's directory; the kind from the extension. */
@@ -540,19 +470,26 @@ static amr_err_t top_field(yaml_ev_t *c, int field, const char *label, void *ctx
     amr_err_t rc;
     switch (field) {
     case T_NAME:
-        rc = get_string(c, label, top->out->name, sizeof top->out->name);
+        rc = yaml_ev_get_string(c, label, top->out->name, sizeof top->out->name);
         break;
     case T_DESCRIPTION:
-        rc = get_string(c, label, NULL, 0);
+        rc = yaml_ev_get_string(c, label, NULL, 0);
         break;
     case T_MAP:
-        rc = get_string(c, label, top->map, AMR_SCN_PATH_LEN);
+        rc = yaml_ev_get_string(c, label, top->map, AMR_SCN_PATH_LEN);
         if (rc == AMR_OK) {
             rc = set_map(c, top->map, top->out);
         }
         break;
+    case T_ROBOT_MODEL: /* relative to this file, as map; loaded by run and bench */
+        rc = yaml_ev_get_string(c, label, top->map, AMR_SCN_PATH_LEN);
+        if (rc == AMR_OK) {
+            rc = host_resolve_path(&c->msg, c->path, "robot_model", top->map,
+                                   top->out->robot_model, sizeof top->out->robot_model);
+        }
+        break;
     case T_CLEARANCE:
-        rc = get_number(c, label, &v, &sh);
+        rc = yaml_ev_get_float(c, label, &v, &sh);
         if (rc == AMR_OK && !(v >= 0.0)) {
             rc = host_fail(&c->msg, AMR_ERR_FORMAT,
                            "%s: field 'clearance': value '%s' must be >= 0", c->path, sh.s);
@@ -586,7 +523,7 @@ static amr_err_t parse_top(yaml_ev_t *c, amr_scenario_t *out)
         return host_fail(&c->msg, AMR_ERR_CAPACITY, "%s: out of memory", c->path);
     }
     yaml_ev_fields_t m = {"", top_fields, T_COUNT,
-                          "expected name, description, map, clearance, robots, events, paper", 0u};
+                          "expected name, description, map, robot_model, clearance, robots, events, paper", 0u};
     amr_err_t rc = yaml_ev_read_fields(c, &m, top_field, &top);
     free(top.map);
     if (rc == AMR_OK) {
@@ -603,6 +540,13 @@ amr_err_t amr_scenario_check_starts(const amr_scenario_t *s, const char *path, f
 {
     amr_robot_params_t body;
     amr_robot_params_paper(&body);
+    return amr_scenario_check_body(s, path, clearance, &body, msg, msg_len);
+}
+
+amr_err_t amr_scenario_check_body(const amr_scenario_t *s, const char *path, float clearance,
+                                  const amr_robot_params_t *robot, char *msg, size_t msg_len)
+{
+    const amr_robot_params_t body = *robot;
     const float sep = amr_robot_separation(clearance, &body); /* what the fleet keeps */
     for (uint32_t i = 1; i < s->n_robots; ++i) {
         for (uint32_t j = 0; j < i; ++j) {

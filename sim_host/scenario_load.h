@@ -6,6 +6,9 @@
  *   description: ...             # optional string (ignored)
  *   map: ../case_b.yaml          # required; relative to this file's directory;
  *                                #   .yaml / .yml (map_server) or .map (MovingAI)
+ *   robot_model: ../../robots/paper.yaml  # optional; relative to this file's
+ *                                #   directory: the robot description (robots/README.md)
+ *                                #   of every robot; --robot-model overrides it
  *   clearance: 0.15              # optional number in [0, 10] (default 0.15 m)
  *   robots:                      # required sequence of 1..AMR_SCN_MAX_ROBOTS
  *     - id: 0                    # required integer 0..7, unique
@@ -37,6 +40,7 @@
 
 #include "amr/config.h"
 #include "amr/err.h"
+#include "amr/kinematics.h"
 #include "host_config.h" /* AMR_SCN_YAML_MAX_BYTES, AMR_SCN_PAPER_MAX_DEPTH */
 
 #define AMR_SCN_MAX_ROBOTS AMR_MAX_ROBOTS /* amr/config.h */
@@ -70,6 +74,7 @@ typedef struct {
     char name[AMR_SCN_NAME_LEN];     /* "" when not given */
     char map_path[AMR_SCN_PATH_LEN]; /* resolved against the scenario's directory */
     amr_scn_map_kind_t map_kind;     /* from the extension of map_path */
+    char robot_model[AMR_SCN_PATH_LEN]; /* resolved likewise; "" when not given */
     float clearance;                 /* m, AMR_SCN_DEFAULT_CLEARANCE when not given */
     uint32_t n_robots;               /* 1..AMR_SCN_MAX_ROBOTS, in file order */
     amr_scn_robot_t robot[AMR_SCN_MAX_ROBOTS];
@@ -94,5 +99,10 @@ amr_err_t amr_scenario_load(const char *path, amr_scenario_t *out, char *msg, si
  * checks again when --clearance overrides it. */
 amr_err_t amr_scenario_check_starts(const amr_scenario_t *s, const char *path, float clearance,
                                     char *msg, size_t msg_len);
+
+/* The same for the body of robot (a robot description's, robot_load.h):
+ * 2 max(clearance, L / 2) apart. */
+amr_err_t amr_scenario_check_body(const amr_scenario_t *s, const char *path, float clearance,
+                                  const amr_robot_params_t *robot, char *msg, size_t msg_len);
 
 #endif

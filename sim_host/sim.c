@@ -63,6 +63,7 @@ static void mission_config(sim_world_t *w, sim_robot_t *r, const amr_plan_reques
 {
     amr_mission_config_t *cfg = &r->cfg;
     amr_mission_config_default(cfg, &w->hm.map);
+    amr_mission_config_set_robot(cfg, &w->robot_model.model);
     cfg->plan = *req;
     cfg->plan.map = &w->hm.map;
     cfg->plan.clearance = w->clearance;

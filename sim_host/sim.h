@@ -26,6 +26,7 @@
 #include "lcm_out.h"
 #include "map_load.h"
 #include "planners.h"
+#include "robot_load.h"
 #include "scenario_load.h"
 
 #define SIM_MAX_ROBOTS AMR_SCN_MAX_ROBOTS
@@ -89,6 +90,7 @@ typedef struct {
     const char *name;        /* the scenario's name ("" for run --map) */
     float clearance;
     float separation;        /* robots' centres keep this apart (amr_robot_separation) */
+    host_robot_t robot_model; /* every robot's body and limits (--robot-model, robot_model:) */
     uint32_t n;
     sim_robot_t robot[SIM_MAX_ROBOTS];
     const amr_scn_event_t *events;

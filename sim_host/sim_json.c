@@ -64,6 +64,7 @@ json_t *sim_robot_json(const sim_world_t *w, const sim_robot_t *r)
     drive_json(o, r);
     amr_objective_t length;
     amr_objective_default(&length);
+    amr_objective_set_robot(&length, &w->robot_model.model);
     amr_objective_terms_t t;
     amr_objective_terms(&length, &w->hm.map, pc, pr->path, pr->n_points, &t);
     jset(o, "terms", cost_terms_json(&t));

@@ -308,3 +308,68 @@ amr_err_t yaml_ev_number(const yaml_ev_t *y, const yaml_event_t *ev, const char 
     return host_fail(&y->msg, AMR_ERR_FORMAT, "%s: %s: value '%s' is %s", y->path, label, shown->s,
                      st == HOST_NUMBER_NONFINITE ? "not a finite number" : "not a number");
 }
+
+amr_err_t yaml_ev_scalar_float(const yaml_ev_t *y, yaml_event_t *ev, const char *label,
+                               double *out, host_shown_t *shown)
+{
+    double v = 0.0;
+    char field[160];
+    snprintf(field, sizeof field, "field '%s'", label);
+    amr_err_t rc = yaml_ev_number(y, ev, field, &v, shown);
+    yaml_event_delete(ev);
+    if (rc != AMR_OK) {
+        return rc;
+    }
+    if (!host_fits_float(v)) {
+        return host_fail(&y->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is out of range",
+                         y->path, label, shown->s);
+    }
+    *out = v;
+    return AMR_OK;
+}
+
+amr_err_t yaml_ev_get_float(yaml_ev_t *y, const char *label, double *out, host_shown_t *shown)
+{
+    yaml_event_t ev;
+    amr_err_t rc = yaml_ev_get_scalar(y, label, "a number", &ev);
+    return rc != AMR_OK ? rc : yaml_ev_scalar_float(y, &ev, label, out, shown);
+}
+
+amr_err_t yaml_ev_get_string(yaml_ev_t *c, const char *label, char *buf, size_t cap)
+{
+    yaml_event_t ev;
+    host_shown_t sh;
+    amr_err_t rc = yaml_ev_get_scalar(c, label, "a string", &ev);
+    if (rc != AMR_OK || cap == 0) {
+        if (rc == AMR_OK) {
+            yaml_event_delete(&ev);
+        }
+        return rc;
+    }
+    const char *s = (const char *)ev.data.scalar.value;
+    size_t len = ev.data.scalar.length;
+    host_show(&sh, s, len);
+    bool null = ev.data.scalar.style == YAML_PLAIN_SCALAR_STYLE &&
+                (strcmp(s, "~") == 0 || strcmp(s, "null") == 0 || strcmp(s, "Null") == 0 ||
+                 strcmp(s, "NULL") == 0);
+    if (len == 0) {
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value is empty", c->path, label);
+    } else if (null) {
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
+                       "%s: field '%s': value '%s' is null, expected a string", c->path, label,
+                       sh.s);
+    } else if (len >= cap) {
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
+                       "%s: field '%s': value '%s' is longer than %lu bytes", c->path, label, sh.s,
+                       (unsigned long)(cap - 1));
+    } else if (host_has_control(s, len)) {
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT,
+                       "%s: field '%s': value '%s' contains a control character", c->path, label,
+                       sh.s);
+    } else {
+        memcpy(buf, s, len);
+        buf[len] = '\0';
+    }
+    yaml_event_delete(&ev);
+    return rc;
+}

@@ -84,6 +84,20 @@ amr_err_t yaml_ev_get_scalar(yaml_ev_t *y, const char *field, const char *want, 
 amr_err_t yaml_ev_number(const yaml_ev_t *y, const yaml_event_t *ev, const char *label,
                          double *out, host_shown_t *shown);
 
+/* The number of the scalar event ev (deleted here), finite and finite as
+ * a float; shown receives the text, for the caller's range messages.
+ * "<path>: field '<label>': value '...' is out of range" (or
+ * yaml_ev_number's message) otherwise. */
+amr_err_t yaml_ev_scalar_float(const yaml_ev_t *y, yaml_event_t *ev, const char *label,
+                               double *out, host_shown_t *shown);
+
+/* yaml_ev_scalar_float of the next event, which must be a scalar. */
+amr_err_t yaml_ev_get_float(yaml_ev_t *y, const char *label, double *out, host_shown_t *shown);
+
+/* The next event, a string of 1..cap-1 bytes without control characters
+ * and not YAML's null, into buf (cap 0: any scalar, ignored). */
+amr_err_t yaml_ev_get_string(yaml_ev_t *y, const char *label, char *buf, size_t cap);
+
 /* The next event must start a collection of the given type (it is deleted
  * here either way). */
 amr_err_t yaml_ev_get_start(yaml_ev_t *y, const char *field, yaml_event_type_t type,
