@@ -16,6 +16,7 @@
 #include "options.h"
 #include "output.h"
 #include "planners.h"
+#include "robot_load.h"
 #include "scenario_load.h"
 #include "stats.h"
 
@@ -32,7 +33,7 @@ static const char k_bench_help_text[] =
     "                     [--algos LIST] [--seeds N] [--seed0 S] [--lstar ALGO|none]\n"
     "                     [--paper] [--particles P] [--iterations T] [--waypoints K]\n"
     "                     [--clearance C] [--cost SPEC] [--csv FILE] [--md FILE]\n"
-    "                     [--memory host|firmware]\n"
+    "                     [--memory host|firmware] [--robot-model FILE]\n"
     "\n"
     "Runs every algorithm of LIST (comma-separated, default: all) on every\n"
     "problem (each robot of each scenario file is one problem; a scenario's map\n"
@@ -47,6 +48,9 @@ static const char k_bench_help_text[] =
     "            term_smooth, term_energy (docs/fleet.md)\n"
     "--cost SPEC objective of the swarm planners, e.g. length=1,energy=30\n"
     "            (length, clearance, smooth, energy; default length=1)\n"
+    "--robot-model FILE  the robot description (robots/README.md) whose body and\n"
+    "            limits the energy term uses (term_energy, --cost energy); default\n"
+    "            a scenario's robot_model, else the paper's robot (robots/paper.yaml)\n"
     "--md FILE   per problem: success rate, best, mean +- std, worst, median best\n"
     "            iteration, median time (default: stdout)\n"
     "--movingai  MovingAI benchmark: for each entry of the .scen (its .map\n"
@@ -72,6 +76,7 @@ static const char *const k_bench_help[] = {k_bench_help_text, NULL};
 typedef struct {
     char name[96];
     char map[AMR_SCN_PATH_LEN];
+    char robot_model[AMR_SCN_PATH_LEN]; /* its scenario's robot_model, "" none */
     float start[2], goal[2], clearance;
     int robot;
     amr_host_map_t hm;
@@ -116,6 +121,7 @@ static bool add_scenario(const char *path, uint32_t *np, float clearance_overrid
             snprintf(p->name, sizeof p->name, "%s", sc.name[0] ? sc.name : base);
         }
         snprintf(p->map, sizeof p->map, "%s", sc.map_path);
+        snprintf(p->robot_model, sizeof p->robot_model, "%s", sc.robot_model);
         p->start[0] = sc.robot[r].start[0];
         p->start[1] = sc.robot[r].start[1];
         p->goal[0] = sc.robot[r].goal[0];
@@ -124,6 +130,22 @@ static bool add_scenario(const char *path, uint32_t *np, float clearance_overrid
         p->robot = (int)sc.robot[r].id;
     }
     return true;
+}
+
+/* The objective's body and limits (the terms of every run, and --cost's
+ * energy term): the robot description file, or the built-in with NULL.
+ * -1 or the exit status. */
+static int bench_robot(const char *file)
+{
+    static host_robot_t r;
+    char msg[MSG_LEN];
+    if (file == NULL) {
+        host_robot_builtin(&r);
+    } else if (host_robot_load(file, &r, msg, sizeof msg) != AMR_OK) {
+        return usage_error(msg);
+    }
+    amr_objective_set_robot(&g_bench_obj, &r.model);
+    return -1;
 }
 
 /* Splits LIST on commas into algos (validated). */
@@ -297,6 +319,13 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
             lstar_algo);
     for (uint32_t pi = 0; pi < np && rc == EXIT_SUCCESS; ++pi) {
         problem_t *p = &g_prob[pi];
+        /* --robot-model, else the scenario's robot_model */
+        const char *model = o->robot_model != NULL ? o->robot_model
+                            : p->robot_model[0] != '\0' ? p->robot_model : NULL;
+        if (bench_robot(model) >= 0) {
+            rc = EXIT_FAILURE;
+            break;
+        }
         if (load_map(p->map, &p->hm) != EXIT_SUCCESS) {
             rc = EXIT_FAILURE;
             break;
@@ -321,6 +350,9 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
                 (double)p->goal[1], (double)p->clearance);
         if (isfinite(p->lstar)) {
             out_printf(md, &out.md_err, "L* = %.4f m (%s)\n\n", (double)p->lstar, lstar_algo);
+        }
+        if (model != NULL) {
+            out_printf(md, &out.md_err, "robot model `%s`\n\n", model);
         }
         out_printf(md, &out.md_err, "| algorithm | success | best (m) | mean ± std (m) | worst (m) | best/L* | "
                     "median best iter. | median time (ms) |\n");
@@ -379,6 +411,10 @@ int cmd_bench(int argc, char **argv)
         amr_objective_default(&g_bench_obj);
     }
     if (o.movingai != NULL || o.queries != NULL) {
+        rc = bench_robot(o.robot_model);
+        if (rc >= 0) {
+            return rc;
+        }
         static entry_bench_t eb;
         memset(&eb, 0, sizeof eb);
         eb.algos = algos;

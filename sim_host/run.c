@@ -46,6 +46,9 @@ static const char k_run_usage[] =
     "  robot, with id, blocked_replans, peer_holds, peer_reports_rejected,\n"
     "  peer_stale_periods, arrived_short, torque_energy, wheel_work and the\n"
     "  objective's terms].\n"
+    "--robot-model FILE: the robots' body and limits (robots/README.md; default the\n"
+    "  paper's robot, robots/paper.yaml, built in); overrides a scenario's\n"
+    "  robot_model; echoed as \"robot_model\" in the summary.\n"
     "\n";
 static const char k_run_options[] =
     "options: those of 'amr_sim plan' (--algo NAME: pso, cpso, mcpso, fa,\n"
