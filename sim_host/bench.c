@@ -148,6 +148,12 @@ static int bench_robot(const char *file)
     return -1;
 }
 
+/* --robot-model, else the problem's scenario's robot_model, else NULL. */
+static const char *problem_robot(const options_t *o, const problem_t *p)
+{
+    return o->robot_model != NULL ? o->robot_model : p->robot_model[0] != '\0' ? p->robot_model : NULL;
+}
+
 /* Splits LIST on commas into algos (validated). */
 static bool parse_algos(char *list, const char **algos, unsigned *n, char *msg, size_t len)
 {
@@ -291,6 +297,9 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
     char msg[MSG_LEN];
     uint32_t np = 0, seeds = o->seeds ? o->seeds : 30u;
     int rc = bench_problems(o, &np);
+    for (uint32_t i = 0; i < np && rc < 0; ++i) {
+        rc = bench_robot(problem_robot(o, &g_prob[i])); /* every model read before any output */
+    }
     if (rc >= 0) {
         return rc;
     }
@@ -319,9 +328,7 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
             lstar_algo);
     for (uint32_t pi = 0; pi < np && rc == EXIT_SUCCESS; ++pi) {
         problem_t *p = &g_prob[pi];
-        /* --robot-model, else the scenario's robot_model */
-        const char *model = o->robot_model != NULL ? o->robot_model
-                            : p->robot_model[0] != '\0' ? p->robot_model : NULL;
+        const char *model = problem_robot(o, p);
         if (bench_robot(model) >= 0) {
             rc = EXIT_FAILURE;
             break;

@@ -50,7 +50,20 @@ add_custom_command(
   COMMENT "map2c: maps into flash"
   VERBATIM)
 
-add_library(amr_app_fw OBJECT fw_main.c ${AMR_ROM_MAPS_C})
+# The robot in flash, generated from its description (robots/README.md) as
+# the maps are: the numbers amr_sim run reads from the same file.
+set(AMR_FW_ROBOT ${PROJECT_SOURCE_DIR}/robots/paper.yaml CACHE FILEPATH
+    "The robot description linked into the firmware images")
+set(AMR_ROM_ROBOT_C ${CMAKE_CURRENT_BINARY_DIR}/rom_robot.c)
+add_custom_command(
+  OUTPUT ${AMR_ROM_ROBOT_C}
+  COMMAND ${AMR_PYTHON} -m amrtools.robot2c ${AMR_FW_ROBOT} -o ${AMR_ROM_ROBOT_C}
+  DEPENDS ${PROJECT_SOURCE_DIR}/tools/amrtools/robot2c.py ${PROJECT_SOURCE_DIR}/tools/amrtools/map2c.py
+          ${AMR_FW_ROBOT}
+  COMMENT "robot2c: the robot into flash"
+  VERBATIM)
+
+add_library(amr_app_fw OBJECT fw_main.c ${AMR_ROM_MAPS_C} ${AMR_ROM_ROBOT_C})
 target_link_libraries(amr_app_fw PRIVATE amr_port_cortex_m amr_core amr_hal_headers)
 amr_strict(amr_app_fw)
 target_compile_options(amr_app_fw PRIVATE -fstack-usage)

@@ -33,6 +33,7 @@
 #include "amr/drive.h"
 #include "amr/mission.h"
 #include "amr/planner.h"
+#include "amr/robot_model.h"
 #include "board.h"
 #include "hal_cortex_m.h"
 #include "semihost.h"
@@ -355,6 +356,29 @@ static void print_budget(void)
     sh_line_flush(&l);
 }
 
+/* The robot linked (amr_rom_robot), its floats' bits: the target test
+ * compares them with the host's "robot_model". */
+static void print_robot(void)
+{
+    const amr_robot_model_t *m = &amr_rom_robot;
+    sh_line_t l;
+    sh_line_init(&l);
+    sh_line_str(&l, "robot");
+    kv_str(&l, "name", amr_rom_robot_name);
+    kv_f32(&l, "wheel_radius", m->body.r);
+    kv_f32(&l, "axle_length", m->body.L);
+    kv_f32(&l, "mass", m->body.M);
+    kv_f32(&l, "inertia", m->body.I);
+    kv_f32(&l, "speed", m->v_max);
+    kv_f32(&l, "acceleration", m->a_max);
+    kv_f32(&l, "angular_speed", m->w_max);
+    kv_f32(&l, "angular_acceleration", m->alpha_max);
+    kv_f32(&l, "wheel_speed", m->wheel_max);
+    kv_f32(&l, "wheel_torque", m->torque_max);
+    kv_f32(&l, "jerk", m->jerk_max);
+    sh_line_flush(&l);
+}
+
 static void print_plan(const fw_args_t *a, amr_err_t rc, const amr_plan_result_t *r,
                        uint64_t insn)
 {
@@ -459,6 +483,7 @@ static void print_run(const fw_args_t *a, const amr_drive_t *drive, const run_in
     kv_u64(&l, "control_max", in->ctl_max);
     sh_line_flush(&l);
     print_path(&g_mission.plan);
+    print_robot();
     print_budget();
 }
 
@@ -466,6 +491,7 @@ static int do_run(const fw_args_t *a)
 {
     amr_mission_config_t cfg;
     amr_mission_config_default(&cfg, &g_map);
+    amr_mission_config_set_robot(&cfg, &amr_rom_robot); /* robots/paper.yaml, by robot2c */
     cfg.plan = a->req;
     cfg.plan.map = &g_map;
     if (hal_cm_init(&g_hal, a->start[0], a->start[1], 0.0f, cfg.robot.L, AMR_CONTROL_PERIOD_S,

@@ -251,6 +251,17 @@ def check_run(args: argparse.Namespace, fw: str) -> int:
         for key in ("final_error", "driven_length", "max_cross_track", "max_tracking_error"):
             if int(t[key], 16) != f32_bits(hj[key]):
                 return fail(f"{key}: target {t[key]}, host {hj[key]}")
+        # the robot linked into the image (robot2c) is the host's
+        if "robot" not in lines:
+            return fail("target printed no robot line")
+        tr, hr = parse_kv(lines["robot"]), hj["robot_model"]
+        for key, hv in [(k, hr[k]) for k in ("wheel_radius", "axle_length", "mass", "inertia")] + \
+                [(k, hr["limits"].get(k, 0.0)) for k in ("speed", "acceleration", "angular_speed",
+                                                          "angular_acceleration", "wheel_speed",
+                                                          "wheel_torque", "jerk")]:
+            if int(tr[key], 16) != f32_bits(hv):
+                return fail(f"robot {key}: target {tr[key]}, host {hv}")
+        print("target: " + lines["robot"])
         if bridge["frames"] != int(t["frames"]):
             return fail(f"the bridge decoded {bridge['frames']} frames, the target sent {t['frames']}")
         tm, t_unknown = load_messages(tlog, args.lcmtypes)

@@ -42,6 +42,11 @@ void amr_robot_model_paper(amr_robot_model_t *m);
  * turning faster needs a wheel faster than wheel_max). */
 amr_err_t amr_robot_model_check(const amr_robot_model_t *m);
 
+/* A target image's robot, in flash: tools/amrtools/robot2c.py writes them
+ * from a robot description (apps/fw links robots/paper.yaml's). */
+extern const amr_robot_model_t amr_rom_robot;
+extern const char amr_rom_robot_name[];
+
 /* The model into a mission configuration: robot, limits (v_max, a_max,
  * wheel_max, alpha_max, L) and what the default derives from them (peer
  * separation and margin, the peer guard). */
