@@ -210,7 +210,11 @@ static int bench_problems(const options_t *o, uint32_t *np)
                                       ? o->req.clearance : g_prob[i].clearance;
         }
     }
-    return -1;
+    int rc = -1;
+    for (uint32_t i = 0; i < *np && rc < 0; ++i) {
+        rc = bench_robot(problem_robot(o, &g_prob[i])); /* every model read before any output */
+    }
+    return rc;
 }
 
 /* One run's CSV row: the text fields quoted where they need it (RFC 4180). */
@@ -297,9 +301,6 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
     char msg[MSG_LEN];
     uint32_t np = 0, seeds = o->seeds ? o->seeds : 30u;
     int rc = bench_problems(o, &np);
-    for (uint32_t i = 0; i < np && rc < 0; ++i) {
-        rc = bench_robot(problem_robot(o, &g_prob[i])); /* every model read before any output */
-    }
     if (rc >= 0) {
         return rc;
     }
@@ -329,11 +330,7 @@ static int bench_seeds(const options_t *o, const amr_plan_request_t *base, const
     for (uint32_t pi = 0; pi < np && rc == EXIT_SUCCESS; ++pi) {
         problem_t *p = &g_prob[pi];
         const char *model = problem_robot(o, p);
-        if (bench_robot(model) >= 0) {
-            rc = EXIT_FAILURE;
-            break;
-        }
-        if (load_map(p->map, &p->hm) != EXIT_SUCCESS) {
+        if (bench_robot(model) >= 0 || load_map(p->map, &p->hm) != EXIT_SUCCESS) {
             rc = EXIT_FAILURE;
             break;
         }

@@ -9,6 +9,7 @@
 
 #include "amr/kinematics.h"
 #include "amr/mathf.h"
+#include "amr/robot_model.h"
 #include "amr_check.h"
 #include "check_loop.h"
 
@@ -331,6 +332,39 @@ START_TEST(wrap_pi_small_keeps_old_bits)
 }
 END_TEST
 
+/* The paper's model is the default configuration, bit for bit (issue 15:
+ * robots/paper.yaml changes nothing), and its rules hold. */
+START_TEST(robot_model_paper_is_the_default)
+{
+    static amr_mission_config_t a, b;
+    amr_robot_model_t m;
+    amr_robot_model_paper(&m);
+    ck_assert_int_eq(amr_robot_model_check(&m), AMR_OK);
+    amr_mission_config_default(&a, NULL);
+    amr_mission_config_default(&b, NULL);
+    amr_mission_config_set_robot(&b, &m);
+    ck_assert(memcmp(&a, &b, sizeof a) == 0);
+    amr_objective_t oa, ob;
+    amr_objective_default(&oa);
+    amr_objective_default(&ob);
+    amr_objective_set_robot(&ob, &m);
+    ck_assert(memcmp(&oa, &ob, sizeof oa) == 0);
+    amr_robot_model_t bad = m;
+    bad.v_max = 0.61f; /* faster than the wheels */
+    ck_assert_int_eq(amr_robot_model_check(&bad), AMR_ERR_ARG);
+    bad = m;
+    bad.w_max = 4.81f; /* beyond 2 wheel_max / L */
+    ck_assert_int_eq(amr_robot_model_check(&bad), AMR_ERR_ARG);
+    bad = m;
+    bad.jerk_max = -1.0f;
+    ck_assert_int_eq(amr_robot_model_check(&bad), AMR_ERR_ARG);
+    bad = m;
+    bad.torque_max = NAN;
+    ck_assert_int_eq(amr_robot_model_check(&bad), AMR_ERR_ARG);
+    ck_assert_int_eq(amr_robot_model_check(NULL), AMR_ERR_ARG);
+}
+END_TEST
+
 static Suite *kinematics_suite(void)
 {
     Suite *s = suite_create("kinematics");
@@ -344,6 +378,7 @@ static Suite *kinematics_suite(void)
     tcase_add_test(t, unit_saturation_yaw_priority);
     tcase_add_test(t, invalid_parameters);
     tcase_add_test(t, min_input_values);
+    tcase_add_test(t, robot_model_paper_is_the_default);
     suite_add_tcase(s, t);
     TCase *p = tcase_create("plant");
     tcase_add_test(p, plant_straight_and_in_place);

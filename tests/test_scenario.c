@@ -426,7 +426,7 @@ START_TEST(test_scn_exact_messages)
         {"ex2.yaml", S_MIN "clearance: -0.1\n", "field 'clearance': value '-0.1' must be >= 0"},
         {"ex3.yaml", S_ROBOTS, "missing field 'map'"},
         {"ex4.yaml", S_MIN "robots2: 1\n",
-         "unknown field 'robots2' (expected name, description, map, clearance, robots, events, "
+         "unknown field 'robots2' (expected name, description, map, robot_model, clearance, robots, events, "
          "paper)"},
         {"ex5.yaml", S_MIN "events:\n  - {t: 5, action: appear, rect: [0, 0, 1, 1]}\n"
                      "  - {t: 4.5, action: vanish, rect: [0, 0, 1, 1]}\n",
