@@ -137,6 +137,7 @@ amr_err_t sim_add_robot(sim_world_t *w, const amr_scn_robot_t *sr, const amr_pla
         return AMR_ERR_CAPACITY;
     }
     amr_drive_init(&r->drive, r->start[0], r->start[1]);
+    sim_motion_init(&r->motion, &r->m->cfg.limits, r->m->cfg.wheel_hw_max);
     r->collision_free = true;
     r->arrival_s = -1.0f;
     return AMR_OK;
@@ -215,6 +216,7 @@ static void step_robot(sim_robot_t *r, uint32_t k, float t)
     }
     if (st == AMR_MISSION_ARRIVED && r->arrival_s < 0.0f) r->arrival_s = t;
     const amr_wheel_cmd_t *cm = &r->m->cmd;
+    sim_motion_add(&r->motion, cm);
     double tr = (double)cm->tau_r, tl = (double)cm->tau_l, ts = (double)r->hal.ts;
     r->torque_energy += (tr * tr + tl * tl) * ts;
     r->wheel_work += (fabs(tr * (double)cm->v_r) + fabs(tl * (double)cm->v_l)) / (double)r->cfg.robot.r * ts;

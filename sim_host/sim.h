@@ -25,6 +25,7 @@
 #include "hal_host.h"
 #include "lcm_out.h"
 #include "map_load.h"
+#include "motion.h"
 #include "planners.h"
 #include "scenario_load.h"
 
@@ -55,6 +56,7 @@ typedef struct {
     bool has_theta;          /* the start heading is given; else aligned with the path */
     float theta;
     amr_drive_t drive;       /* the per-period sequence and its statistics */
+    sim_motion_t motion;     /* what its commands ask of a real robot (motion.h) */
     double plan_ms;          /* wall time spent planning (first plan and replans) */
     double torque_energy;    /* sum of (tau_r^2 + tau_l^2) Ts, N^2 m^2 s */
     double wheel_work;       /* sum of (|tau_r v_r| + |tau_l v_l|) / r Ts, J */

@@ -21,6 +21,7 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "arrival_s", r->arrival_s < 0.0f ? json_null() : jreal((double)r->arrival_s));
     jset(o, "peak_wheel_torque", jpair((double)d->peak_tl, (double)d->peak_tr));
     jset(o, "peak_wheel_speed", jreal((double)d->peak_ws));
+    sim_motion_json(o, &r->motion);
     jset(o, "driven_collision_free", json_boolean(r->collision_free));
     jset(o, "collision_ticks", json_integer(r->collision_ticks));
     jset(o, "sharp_corners", json_integer(m->traj.sharp_corners));

@@ -129,9 +129,22 @@ static void send(amr_mission_t *m, const amr_wheel_cmd_t *c)
     }
 }
 
+/* Stops the motors (hal_motors_stop: no torque is commanded). The command
+ * logged is the one sent: at rest, with the accelerations of the step to
+ * rest from the last command, (0 - v) / Ts and (0 - w) / Ts; a second stop
+ * in the same period keeps them (amr_mission_step clears them when a
+ * period begins at rest). */
 static void stop(amr_mission_t *m)
 {
+    const float ts = m->cfg.limits.ts;
+    float acc_lin = m->cmd.acc_lin, acc_ang = m->cmd.acc_ang;
+    if (m->cmd.v != 0.0f || m->cmd.w != 0.0f) {
+        acc_lin = -m->cmd.v / ts;
+        acc_ang = -m->cmd.w / ts;
+    }
     memset(&m->cmd, 0, sizeof m->cmd);
+    m->cmd.acc_lin = acc_lin;
+    m->cmd.acc_ang = acc_ang;
     hal_motors_stop(m->hal);
     amr_tracker_reset(&m->tracker); /* the commands in flight are discarded */
 }
@@ -632,6 +645,10 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
 {
     hal_pose_t pose;
     m->ticks++;
+    if (m->cmd.v == 0.0f && m->cmd.w == 0.0f) {
+        m->cmd.acc_lin = 0.0f; /* at rest since the last period */
+        m->cmd.acc_ang = 0.0f;
+    }
     bool map_changed = hal_map_updated(m->hal); /* consumed in every state */
     if (hal_pose_get(m->hal, &pose) != AMR_OK) {
         fault(m, AMR_ERR_STATE);
