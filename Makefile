@@ -173,7 +173,7 @@ demo: build
 	@$(PY) -c 'import json; d = json.load(open("out/demo/case_a_run.json")); \
 	  print("  success %s, planned %.3f m, driven %.3f m, final error %.4f m, max cross-track %.4f m, %.1f s" % \
 	  (d["success"], d["planned_length"], d["driven_length"], d["final_error"], d["max_cross_track"], d["duration_s"]))'
-	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_a.lcm --map maps/case_a.yaml --out out/demo
+	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_a.lcm --map maps/case_a.yaml --summary out/demo/case_a_run.json --out out/demo
 	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_log2mcap out/demo/case_a.lcm -o out/demo/case_a.mcap --map maps/case_a.yaml >/dev/null
 	@echo "  out/demo/case_a.mcap: open it in Foxglove (Open local file), then Layout -> Import from file: tools/foxglove/amr_layout.json"
 	@echo
@@ -184,7 +184,7 @@ demo: build
 	  (i, r["state"], " (short of the occupied goal)" if r.get("arrived_short") else " (aside: the goal is held)" if r.get("arrived_aside") else "", r["final_error"]) \
 	  for i, r in enumerate(d["robots"])))'
 	@mkdir -p out/demo/case_b
-	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_b.lcm --map maps/case_b.yaml --out out/demo/case_b >/dev/null
+	@AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.amr_plot out/demo/case_b.lcm --map maps/case_b.yaml --summary out/demo/case_b_run.json --out out/demo/case_b >/dev/null
 	@echo
 	@echo "The five side by side (Figs. 6(a, b) and 19 for PSO, CPSO, MCPSO, FA, HFAMCPSO in paper mode, and the default planner):"
 	@$(PY) -m amrtools.reproduce figures --amr-sim $(AMR_SIM) --seeds 10 --work out/demo/five --out out/demo

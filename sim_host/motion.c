@@ -8,7 +8,8 @@ static float maxf(float m, float v) { return v > m ? v : m; }
 
 static int over(float value, float limit) { return fabsf(value) > limit * (1.0f + SIM_MOTION_TOL); }
 
-void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel_hw_max)
+void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel_hw_max,
+                     const amr_robot_params_t *robot)
 {
     memset(mm, 0, sizeof *mm);
     mm->v_max = lim->v_max;
@@ -18,6 +19,10 @@ void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel
     mm->wheel_max = lim->wheel_max;
     mm->wheel_hw_max = wheel_hw_max;
     mm->ts = lim->ts;
+    mm->force_max = robot->M * lim->a_max;                                    /* Eq. 27 */
+    mm->torque_max = robot->I * lim->alpha_max;                               /* Eq. 28 */
+    mm->wheel_torque_max =
+        (robot->r * mm->force_max + 2.0f * robot->r / robot->L * mm->torque_max) / 2.0f; /* Eq. 29 */
 }
 
 void sim_motion_add(sim_motion_t *mm, const amr_wheel_cmd_t *c)
@@ -67,6 +72,9 @@ void sim_motion_json(json_t *o, const sim_motion_t *mm)
     jset(l, "alpha_max", jreal((double)mm->alpha_max));
     jset(l, "wheel_max", jreal((double)mm->wheel_max));
     jset(l, "wheel_hw_max", jreal((double)mm->wheel_hw_max));
+    jset(l, "force_max", jreal((double)mm->force_max));
+    jset(l, "torque_max", jreal((double)mm->torque_max));
+    jset(l, "wheel_torque_max", jreal((double)mm->wheel_torque_max));
     jset(l, "ts", jreal((double)mm->ts));
     jset(l, "tolerance", jreal((double)SIM_MOTION_TOL));
     jset(o, "limits", l);

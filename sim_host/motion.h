@@ -21,7 +21,12 @@
  *                        mission's (amr_mission_t.cfg.limits, after
  *                        amr_mission_init lowered them to the motors'
  *                        reserve), w_max = 2 wheel_max / L, the turn rate
- *                        at which a wheel reaches wheel_max in place. */
+ *                        at which a wheel reaches wheel_max in place.
+ * The summary's limits also give what a_max and alpha_max imply through
+ * Eqs. 27-30 for the robot (amr_mission_t.cfg.robot), for the figures
+ * (amr_plot): force_max M a_max, torque_max I alpha_max, and
+ * wheel_torque_max (r M a_max + (2 r / L) I alpha_max) / 2, a wheel's
+ * torque at both at once; they are not counted as violations. */
 #ifndef AMR_HOST_MOTION_H
 #define AMR_HOST_MOTION_H
 
@@ -36,6 +41,7 @@
 typedef struct {
     float v_max, a_max, w_max, alpha_max, wheel_max; /* the limits checked */
     float wheel_hw_max;      /* the motors' (reported, not checked) */
+    float force_max, torque_max, wheel_torque_max; /* implied (reported, not checked) */
     float ts;                /* s */
     uint32_t periods;        /* commands seen */
     float v1, v2, w1;        /* v one and two periods back, w one back */
@@ -44,9 +50,10 @@ typedef struct {
     uint32_t reversals, violations;
 } sim_motion_t;
 
-/* At rest, with the mission's limits lim (its ts the period) and the
- * motors' limit wheel_hw_max. */
-void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel_hw_max);
+/* At rest, with the mission's limits lim (its ts the period), the
+ * motors' limit wheel_hw_max and the robot. */
+void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel_hw_max,
+                     const amr_robot_params_t *robot);
 
 /* One period's command. */
 void sim_motion_add(sim_motion_t *mm, const amr_wheel_cmd_t *c);
@@ -54,7 +61,7 @@ void sim_motion_add(sim_motion_t *mm, const amr_wheel_cmd_t *c);
 /* Sets max_angular_acceleration, max_linear_acceleration, max_jerk,
  * max_wheel_torque, max_torque_rate, wheel_reversals, limit_violations
  * and limits {v_max, a_max, w_max, alpha_max, wheel_max, wheel_hw_max,
- * ts, tolerance} in o. */
+ * force_max, torque_max, wheel_torque_max, ts, tolerance} in o. */
 void sim_motion_json(json_t *o, const sim_motion_t *mm);
 
 #endif

@@ -137,7 +137,7 @@ amr_err_t sim_add_robot(sim_world_t *w, const amr_scn_robot_t *sr, const amr_pla
         return AMR_ERR_CAPACITY;
     }
     amr_drive_init(&r->drive, r->start[0], r->start[1]);
-    sim_motion_init(&r->motion, &r->m->cfg.limits, r->m->cfg.wheel_hw_max);
+    sim_motion_init(&r->motion, &r->m->cfg.limits, r->m->cfg.wheel_hw_max, &r->m->cfg.robot);
     r->collision_free = true;
     r->arrival_s = -1.0f;
     return AMR_OK;

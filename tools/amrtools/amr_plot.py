@@ -21,6 +21,12 @@ For two or more robots the same figures are numbered as the paper's Case B,
 ``fig19a_paths.png``, ``fig19bc_convergence.png`` (one panel per robot),
 ``fig20_wheel_speeds.png`` .. ``fig23_wheel_torques.png``, with one line per robot.
 
+With ``--summary RUN.json`` (the JSON ``amr_sim run`` printed for that log) the limits of its
+``limits`` object are drawn as horizontal lines at +-value on Figs. 7-10 / 20-23 (dashed; the
+motors' wheel_hw_max dotted): wheel_max on the wheel speeds, v_max and w_max on V and omega,
+force_max and torque_max on F and tau_a, wheel_torque_max on the wheel torques
+(sim_host/motion.h; README "run summary").
+
 The time series (Figs. 7-10, 20-23) and the driven trajectory come from one run
 per robot (``--run``, default the last run that drove); the paths and cost curves from every
 run in the log. Time is the simulated time (msg.utime) in seconds from the
@@ -34,6 +40,7 @@ lower-left cell, image row 0 = top row; occupied and unknown cells dark.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 from dataclasses import dataclass
@@ -346,6 +353,46 @@ class Quantity:
     field: str
     label: str      # legend / panel name, mathtext allowed
     unit: str       # y label; "shared|panel": the first part when both share one axes
+    limit: str = "" # the key of its limit in the run summary's "limits" (--summary)
+
+
+#: Limits drawn as lines: key of the summary's "limits" -> the values (one per distinct value
+#: among the robots), and the dotted ones (the motors' limit, above the reference's).
+Limits = dict[str, list[float]]
+
+
+def read_limits(path: str) -> Limits:
+    """The "limits" of an amr_sim run summary (one robot, or each robot of a scenario)."""
+    with open(path, encoding="utf-8") as f:
+        summary = json.load(f)
+    if not isinstance(summary, dict):
+        raise ValueError(f"{path}: not a JSON object")
+    robots = summary.get("robots", [summary])
+    out: Limits = {}
+    for i, r in enumerate(robots if isinstance(robots, list) else []):
+        lim = r.get("limits") if isinstance(r, dict) else None
+        if not isinstance(lim, dict):
+            where = f"robots[{i}].limits" if "robots" in summary else "limits"
+            raise ValueError(f"{path}: field '{where}' is missing (a summary of amr_sim run?)")
+        for k, v in lim.items():
+            if isinstance(v, (int, float)) and v not in out.setdefault(k, []):
+                out[k].append(float(v))
+    return out
+
+
+def draw_limits(ax: plt.Axes, limits: Limits | None, keys: Sequence[str]) -> None:
+    """Each limit of keys as a pair of horizontal lines at +-value (the motors' wheel limit
+    dotted, the others dashed), labelled once."""
+    for key in keys:
+        for v in (limits or {}).get(key, []):
+            ls = ":" if key == "wheel_hw_max" else "--"
+            ax.axhline(v, color="0.35", ls=ls, lw=0.9, label=f"limit {key} \u00b1{v:.3g}")
+            ax.axhline(-v, color="0.35", ls=ls, lw=0.9)
+
+
+def limit_keys(q: Quantity) -> list[str]:
+    """The limits drawn on q's axes: its own, and the motors' with the wheel speeds."""
+    return [q.limit, "wheel_hw_max"] if q.limit == "wheel_max" else [q.limit] if q.limit else []
 
 
 def _series(run: amrlog.Run, field: str, t0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -367,8 +414,10 @@ def _legend_right(ax: plt.Axes) -> None:
 
 
 def plot_pair(sel: dict[str, amrlog.Run], names: Sequence[str], qa: Quantity, qb: Quantity,
-              title: str, same_axes_single: bool, multi: bool) -> plt.Figure | None:
-    """Two WHEEL_CMD quantities vs time: one axes (same unit, one robot) or two panels."""
+              title: str, same_axes_single: bool, multi: bool,
+              limits: Limits | None = None) -> plt.Figure | None:
+    """Two WHEEL_CMD quantities vs time: one axes (same unit, one robot) or two panels; the
+    limits of the quantities as lines (--summary)."""
     runs = {n: sel[n] for n in names if n in sel and sel[n].count("WHEEL_CMD")}
     if not runs:
         return None
@@ -380,6 +429,7 @@ def plot_pair(sel: dict[str, amrlog.Run], names: Sequence[str], qa: Quantity, qb
         for q, col, ls in ((qa, "tab:blue", "-"), (qb, "tab:red", "--")):
             t, y = _series(run, q.field, t0)
             ax.plot(t, y, ls, color=col, lw=1.5, drawstyle="steps-post", label=q.label)
+        draw_limits(ax, limits, limit_keys(qa))
         ax.set_xlabel("time (s)")
         ax.set_ylabel(f"{qa.unit.split('|')[0]}")
         ax.grid(True, color="0.85", lw=0.5)
@@ -397,11 +447,12 @@ def plot_pair(sel: dict[str, amrlog.Run], names: Sequence[str], qa: Quantity, qb
             ax.plot(t, y, ROBOT_STYLES[i % len(ROBOT_STYLES)] if multi else "-",
                     color=ROBOT_COLOURS[i % len(ROBOT_COLOURS)] if multi else "tab:blue",
                     lw=1.5, drawstyle="steps-post", label=lab)
+        draw_limits(ax, limits, limit_keys(q))
         ax.set_ylabel(q.unit.split("|")[-1])
         ax.axhline(0.0, color="0.5", lw=0.6)
         ax.grid(True, color="0.85", lw=0.5)
         ax.set_title(q.label, fontsize=10)
-        if multi:
+        if multi or limits:
             _legend_right(ax)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title, fontsize=11)
@@ -472,8 +523,9 @@ def plot_bench(bench: dict[str, dict[str, list[float | None]]]) -> plt.Figure:
 
 
 def make_figures(log: amrlog.AmrLog, out_dir: str, grid: Any, map_name: str | None, run: int | None,
-                 dpi: int) -> tuple[list[str], list[str]]:
-    """Write every figure the log supports; returns (files written, notes on skipped figures)."""
+                 dpi: int, limits: Limits | None = None) -> tuple[list[str], list[str]]:
+    """Write every figure the log supports, the limits (if any) as lines on Figs. 7-10 / 20-23;
+    returns (files written, notes on skipped figures)."""
     names = log.robot_names()
     multi = len(names) > 1
     fn = MULTI if multi else SINGLE
@@ -493,26 +545,29 @@ def make_figures(log: amrlog.AmrLog, out_dir: str, grid: Any, map_name: str | No
 
     who = "for the two mobile robots" if len(names) == 2 else ("for the robots" if multi else "")
     specs = [
-        (fn.wheels, Quantity("v_r", r"right wheel $v_r$", "wheel speed (m/s)|$v_r$ (m/s)"),
-         Quantity("v_l", r"left wheel $v_l$", "wheel speed (m/s)|$v_l$ (m/s)"),
+        (fn.wheels, Quantity("v_r", r"right wheel $v_r$", "wheel speed (m/s)|$v_r$ (m/s)",
+                               "wheel_max"),
+         Quantity("v_l", r"left wheel $v_l$", "wheel speed (m/s)|$v_l$ (m/s)", "wheel_max"),
          f"linear velocities of the right and left wheels {who}", True,
          "v_r, v_l = V \u00b1 \u03c9L/2"),
-        (fn.platform, Quantity("v", r"linear velocity $V$ (Eq. 23)", "$V$ (m/s)"),
-         Quantity("w", r"angular velocity $\omega$ (Eq. 24)", r"$\omega$ (rad/s)"),
+        (fn.platform, Quantity("v", r"linear velocity $V$ (Eq. 23)", "$V$ (m/s)", "v_max"),
+         Quantity("w", r"angular velocity $\omega$ (Eq. 24)", r"$\omega$ (rad/s)", "w_max"),
          f"linear and angular velocities of the platform {who}", False, "v, w; Eqs. 23-24"),
-        (fn.force, Quantity("force", r"linear force $F$ (Eq. 27)", "$F$ (N)"),
-         Quantity("torque", r"angular torque $\tau_a$ (Eq. 28)", r"$\tau_a$ (N m)"),
+        (fn.force, Quantity("force", r"linear force $F$ (Eq. 27)", "$F$ (N)", "force_max"),
+         Quantity("torque", r"angular torque $\tau_a$ (Eq. 28)", r"$\tau_a$ (N m)",
+                  "torque_max"),
          f"linear force and angular torque of the platform {who}", False,
          "force, torque; Eqs. 27-28"),
         (fn.torques, Quantity("tau_r", r"right wheel $\tau_R$ (Eq. 29)",
-                              r"wheel torque (N m)|$\tau_R$ (N m)"),
-         Quantity("tau_l", r"left wheel $\tau_L$ (Eq. 30)", r"wheel torque (N m)|$\tau_L$ (N m)"),
+                              r"wheel torque (N m)|$\tau_R$ (N m)", "wheel_torque_max"),
+         Quantity("tau_l", r"left wheel $\tau_L$ (Eq. 30)", r"wheel torque (N m)|$\tau_L$ (N m)",
+                  "wheel_torque_max"),
          f"right and left wheel torque control actions {who}", True,
          "tau_r, tau_l; Eqs. 29-30"),
     ]
     for (fname, fno), qa, qb, what, same, eqs in specs:
         title = f"{fno} The {what.strip()}\n(WHEEL_CMD {eqs}){suffix}"
-        fig = plot_pair(sel, names, qa, qb, title, same, multi)
+        fig = plot_pair(sel, names, qa, qb, title, same, multi, limits)
         if fig is None:
             notes.append(f"{fname}: skipped, no WHEEL_CMD messages in the selected run")
             continue
@@ -543,6 +598,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                          "show when a log holds several: 0-based, negative counts from the end "
                          "(default: the last run that drove, i.e. has WHEEL_CMD)")
     ap.add_argument("--dpi", type=int, default=150, help="resolution of the PNGs (default 150)")
+    ap.add_argument("--summary", metavar="JSON", default=None,
+                    help="the run's summary (amr_sim run > RUN.json): its \"limits\" drawn as "
+                         "dashed lines at +-value on Figs. 7-10 / 20-23 (wheel_max, and the "
+                         "motors' wheel_hw_max dotted; v_max, w_max; force_max, torque_max; "
+                         "wheel_torque_max)")
     amrlog.add_lcmtypes_argument(ap)
     args = ap.parse_args(argv)
     if not args.log and not args.bench:
@@ -552,6 +612,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:
         print(f"{PROG}: error: --out: cannot create '{args.out}': {exc.strerror}", file=sys.stderr)
         return 1
+    limits = None
+    if args.summary:
+        try:
+            limits = read_limits(args.summary)
+        except (OSError, ValueError) as exc:  # JSONDecodeError is a ValueError
+            print(f"{PROG}: error: --summary: {exc}", file=sys.stderr)
+            return 1
     written: list[str] = []
     if args.bench:
         try:
@@ -586,7 +653,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
     files, notes = make_figures(log, args.out, grid,
                                 os.path.basename(args.map) if args.map else None,
-                                args.run, args.dpi)
+                                args.run, args.dpi, limits)
     written += files
     for n in notes:
         print(f"{PROG}: {n}", file=sys.stderr)

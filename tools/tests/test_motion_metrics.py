@@ -126,7 +126,10 @@ def test_case_a_metrics_match_the_log(amr_sim, tmp_path):
     out, log = run(amr_sim, tmp_path, CASE_A, "case_a")
     assert out["limits"] == pytest.approx({"v_max": 0.4, "a_max": 0.5, "w_max": 4.8,
                                            "alpha_max": 2.0, "wheel_max": 0.6,
-                                           "wheel_hw_max": 1.0, "ts": 0.2, "tolerance": 1e-3})
+                                           "wheel_hw_max": 1.0, "force_max": 1.13 * 0.5,
+                                           "torque_max": 0.36 * 2.0,
+                                           "wheel_torque_max": (0.035 * 0.565 + 0.28 * 0.72) / 2,
+                                           "ts": 0.2, "tolerance": 1e-3})
     check_against_log(out, read_commands(log)[0])
 
 
@@ -169,3 +172,30 @@ def test_recomputation_counts_what_exceeds_a_limit():
     assert arc["wheel_reversals"] == 1  # v_l 0.2 -> 0.15 -> -0.05
     # the start from rest (1 m/s^2) and the step to 2 rad/s (8 rad/s^2); 2 rad/s^2 is the limit
     assert arc["limit_violations"] == 2
+
+
+def test_amr_plot_draws_the_summary_limits(amr_sim, tmp_path):
+    from amrtools import amr_plot
+    out, log = run(amr_sim, tmp_path, CASE_A, "plot")
+    summary = tmp_path / "run.json"
+    summary.write_text(json.dumps(out))
+    lim = amr_plot.read_limits(str(summary))
+    assert lim["v_max"] == [pytest.approx(0.4)] and lim["wheel_hw_max"] == [1.0]
+    assert amr_plot.main([log, "--summary", str(summary), "--out", str(tmp_path / "fig")]) == 0
+    assert (tmp_path / "fig" / "fig07_wheel_speeds.png").stat().st_size > 0
+    # the lines themselves: +-v_max on the V axes of Fig. 8
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots()
+    amr_plot.draw_limits(ax, lim, ["v_max"])
+    ys = sorted(line.get_ydata()[0] for line in ax.get_lines())
+    assert ys == pytest.approx([-0.4, 0.4])
+    plt.close(fig)
+
+
+def test_amr_plot_refuses_a_summary_without_limits(tmp_path, capsys):
+    from amrtools import amr_plot
+    bad = tmp_path / "plan.json"
+    bad.write_text(json.dumps({"robots": [{"id": 0}]}))
+    assert amr_plot.main([str(bad), "--summary", str(bad), "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "robots[0].limits" in err[0]
