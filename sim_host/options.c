@@ -13,8 +13,8 @@
 
 enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
-    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET, O_ROBOT,
-    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_FAULT,
+    O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET, O_TRACKING_MARGIN, O_ROBOT,
+    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_PATH, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
 };
@@ -46,6 +46,7 @@ static const opt_def_t k_opts[] = {
     {"paper", no_argument, O_PAPER, P | R | B},
     {"polish", no_argument, O_POLISH, P | R | B},
     {"history", no_argument, O_HISTORY, P},
+    {"tracking-margin", required_argument, O_TRACKING_MARGIN, P},
     {"cost", required_argument, O_COST, P | R | B},
     {"set", required_argument, O_SET, P | R | B},
     {"memory", required_argument, O_MEMORY, P | D | R | B},
@@ -61,6 +62,7 @@ static const opt_def_t k_opts[] = {
     {"lcm-url", required_argument, O_LCM_URL, R},
     {"heading", required_argument, O_HEADING, R},
     {"tracker-gain", required_argument, O_TRACKER_GAIN, R},
+    {"path", required_argument, O_PATH, R},
     {"fault", required_argument, O_FAULT, R},
     {"fault-seed", required_argument, O_FAULT_SEED, R},
     {"actuation-delay", required_argument, O_FAULT_OPTION, R},
@@ -170,6 +172,9 @@ static bool read_problem(int id, const char *opt, const char *v, host_cmd_t cmd,
         o->scenario[o->n_scenarios++] = v;
         return true;
     case O_SET: return host_set_parse(&o->set, opt, v, cmd == CMD_RUN, msg, len);
+    case O_TRACKING_MARGIN:
+        o->have_tracking_margin = true;
+        return bounded_float(opt, v, 0.0f, HOST_CLEARANCE_MAX, false, &o->tracking_margin, msg, len);
     default: break;
     }
     snprintf(msg, len, "%s: not an option of this command", opt);
@@ -196,6 +201,7 @@ static bool read_run(int id, const char *opt, const char *v, options_t *o, char 
         return bounded_float(opt, v, -(float)HOST_HEADING_MAX, (float)HOST_HEADING_MAX, false,
                              &o->heading, msg, len);
     case O_TRACKER_GAIN: return bounded_float(opt, v, 0.0f, 1.0f, true, &o->tracker_gain, msg, len);
+    case O_PATH: o->path = v; return true;
     case O_FAULT: return sim_faults_parse(&o->faults, opt, v, msg, len);
     case O_FAULT_SEED: return cli_uint(opt, v, 0, UINT32_MAX, &o->faults.hal.seed, msg, len);
     case O_FAULT_OPTION: return sim_faults_option(&o->faults, opt, v, msg, len);
@@ -270,6 +276,13 @@ static int check_needs(host_cmd_t cmd, options_t *o)
         if (o->map != NULL || o->have_start || o->have_goal) {
             return usage_error("--scenario names the map, the starts and the goals: drop --map, "
                                "--start and --goal");
+        }
+        if (o->path != NULL) {
+            return usage_error("--path: drives one robot: give --map, not --scenario");
+        }
+    } else if (cmd == CMD_RUN && o->path != NULL) {
+        if (o->map == NULL) {
+            return usage_error("missing --map FILE (see --help)"); /* start, goal: the path's */
         }
     } else if (cmd == CMD_BENCH) {
         bool other = o->n_scenarios > 0 || o->movingai != NULL || o->queries != NULL || o->sizes;

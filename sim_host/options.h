@@ -30,6 +30,8 @@ typedef struct {
     const char *algo;        /* --algo as given: a name of host_algos */
     bool have_algo;
     bool history;            /* plan --history */
+    float tracking_margin;   /* plan --tracking-margin M: plans as a mission does */
+    bool have_tracking_margin;
     bool have_cost;          /* --cost SPEC: req.objective points at objective */
     amr_objective_t objective;
     host_set_t set;          /* --set NAME=VALUE,...: what was given */
@@ -51,6 +53,7 @@ typedef struct {
     float heading;
     bool have_heading;
     float tracker_gain;      /* 0: the mission's default */
+    const char *path;        /* --path PLAN.json: the path to drive, NULL to plan */
     sim_faults_t faults;     /* --fault SPEC (repeatable), --fault-seed N, ... */
     /* bench */
     const char *algos;       /* --algos LIST, NULL when not given */

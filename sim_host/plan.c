@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "amr/mission.h"
 #include "amr/planner.h"
 #include "clock.h"
 #include "cost.h"
@@ -51,6 +52,14 @@ static const char k_plan_help_text[] =
     "                    corridor stage left it nothing to gain (it runs anyway\n"
     "                    with --cost, or when the corridor stage failed)\n"
     "  --history         add \"history\": best cost after each iteration\n"
+    "  --tracking-margin M  plan as 'amr_sim run' plans (its mission's planner, one\n"
+    "                    of pso, cpso, mcpso, fa, hfamcpso, ga): at the clearance +\n"
+    "                    M + 0.01 m fillet slack, else + M, else the clearance;\n"
+    "                    bends merged for the trajectory's fillets. M in\n"
+    "                    [0, " HOST_STR(HOST_CLEARANCE_MAX) "]; run's margin is 0.05, so with\n"
+    "                    --tracking-margin 0.05 the waypoints are the path run\n"
+    "                    drives (and 'run --path' takes this JSON). Adds\n"
+    "                    tracking_margin, planning_clearance, trajectory_clearance\n"
     "  --cost SPEC       objective of the swarm planners and ga instead of the\n"
     "                    length, e.g. length=1,energy=30 (terms: length,\n"
     "                    clearance, smooth, energy, each at most once; weights\n"
@@ -122,6 +131,56 @@ static json_t *plan_json(const options_t *o, const host_result_t *r, bool histor
     return j;
 }
 
+/* --tracking-margin: the path as a mission plans it (amr_mission_plan_path),
+ * into out like host_plan's answer; *plan_c and *traj_c its clearances. */
+static amr_err_t mission_plan(const options_t *o, host_result_t *out, float *plan_c, float *traj_c)
+{
+    static amr_plan_result_t res;
+    memset(out, 0, sizeof *out);
+    if (host_planner_prepare(&g_planner, o->req.map, o->memory) != AMR_OK) {
+        out->cap_what = "memory";
+        return AMR_ERR_CAPACITY;
+    }
+    amr_mission_config_t cfg; /* the robot a run drives: its wheel base merges the bends */
+    amr_mission_config_default(&cfg, o->req.map);
+    double t0 = now_ms();
+    amr_err_t err = amr_mission_plan_path(&g_planner, &o->req, o->tracking_margin, cfg.robot.L,
+                                          g_history, AMR_MAX_ITERATIONS, &res, plan_c, traj_c);
+    out->ms = now_ms() - t0;
+    out->success = err == AMR_OK;
+    out->length = res.length;
+    out->path = res.path;
+    out->n = res.success ? res.n_points : 0;
+    out->best_cost = res.best_cost;
+    out->best_iteration = res.best_iteration;
+    out->iterations = res.iterations;
+    out->evaluations = res.evaluations;
+    out->search_checks = res.search_checks;
+    out->waypoints = res.waypoints;
+    out->proof = res.proof;
+    out->seed_kind = res.seed_kind;
+    out->seed_length = res.seed_length;
+    out->corridor = res.corridor;
+    if (err == AMR_ERR_CAPACITY) {
+        bool merged = res.success; /* the path was found, but has too many corners to drive */
+        out->cap_what = merged ? "path points (a mission drives AMR_TRAJ_MAX_POINTS)"
+                        : res.cap_kind == AMR_CAP_PATH_POINTS ? "path points" : "cells";
+        out->cap_limit = merged ? AMR_TRAJ_MAX_POINTS : res.cap_limit;
+        out->cap_need = merged ? res.n_points : res.cap_need;
+        out->success = false;
+    }
+    return err;
+}
+
+/* plan --tracking-margin with a planner a run does not take: one line. */
+static int margin_algo_error(const char *algo)
+{
+    char msg[MSG_LEN], list[256];
+    snprintf(msg, sizeof msg, "--tracking-margin: plans as a run's mission does, with %s (not %s)",
+             host_algo_list(HOST_ALGO_MISSION, list, sizeof list), algo);
+    return usage_error(msg);
+}
+
 int cmd_plan(int argc, char **argv)
 {
     static options_t o;
@@ -135,7 +194,14 @@ int cmd_plan(int argc, char **argv)
     }
     o.req.map = &hm.map;
     host_result_t res;
-    amr_err_t err = host_plan(o.algo, &o.req, o.memory, g_history, AMR_MAX_ITERATIONS, &res);
+    float plan_c = o.req.clearance, traj_c = o.req.clearance;
+    if (o.have_tracking_margin && !host_algo_known(o.algo, HOST_ALGO_MISSION)) {
+        amr_host_map_free(&hm);
+        return margin_algo_error(o.algo);
+    }
+    amr_err_t err = o.have_tracking_margin
+                        ? mission_plan(&o, &res, &plan_c, &traj_c)
+                        : host_plan(o.algo, &o.req, o.memory, g_history, AMR_MAX_ITERATIONS, &res);
     char msg[MSG_LEN];
     if (err == AMR_ERR_CAPACITY) {
         host_plan_reason(o.algo, err, &res, &o.req, o.map, msg, sizeof msg);
@@ -147,7 +213,13 @@ int cmd_plan(int argc, char **argv)
         amr_host_map_free(&hm);
         return rc;
     }
-    if (json_print_stdout(plan_json(&o, &res, o.history)) != EXIT_SUCCESS) {
+    json_t *out = plan_json(&o, &res, o.history);
+    if (o.have_tracking_margin) {
+        jset(out, "tracking_margin", jreal((double)o.tracking_margin));
+        jset(out, "planning_clearance", jreal((double)plan_c));
+        jset(out, "trajectory_clearance", jreal((double)traj_c));
+    }
+    if (json_print_stdout(out) != EXIT_SUCCESS) {
         amr_host_map_free(&hm);
         return EXIT_FAILURE; /* its line is out */
     }

@@ -9,8 +9,10 @@
 #include <string.h>
 
 #include "amr/baselines.h"
+#include "amr/mathf.h"
 #include "errors.h"
 #include "options.h"
+#include "path_load.h"
 #include "sim.h"
 #include "sim_json.h"
 #include "sim_remote.h"
@@ -62,7 +64,15 @@ static const char k_run_options[] =
     "                    most 0.3 while the odometry shows lost commands). The\n"
     "                    defaults are the robust settings (docs/reports/robustness.md);\n"
     "                    pose noise is filtered (--pose-filter), command delay\n"
-    "                    compensated (--fault delay=N sets the actuation delay)\n"
+    "                    compensated (--fault delay=N sets the actuation delay)\n";
+static const char k_run_options2[] =
+    "  --path PLAN.json  drive this path instead of planning one: the waypoints of\n"
+    "                    the JSON 'amr_sim plan' printed (with --tracking-margin\n"
+    "                    0.05 that is the path a plain run drives), 2 .. 34 points,\n"
+    "                    each segment free at the clearance (the exact check);\n"
+    "                    --start and --goal default to its ends (given, they must\n"
+    "                    be them, within 1e-4 m); replans plan as usual. A bad\n"
+    "                    file, field or segment: one line naming them, exit 1\n"
     "  --max-time S      simulated seconds before giving up, (0, " HOST_STR(HOST_TIME_MAX) "] (default 4000,\n"
     "                    600 with --scenario)\n"
     "  --robot ID        run only this robot of the scenario; the others are\n"
@@ -100,9 +110,11 @@ static const char k_run_faults[] =
     "is checked at the clearance itself.\n"
     "exit status: 0 every robot arrived collision-free (and the robots kept\n"
     "apart); 2 no path, or a robot did not arrive; 1 bad input or usage\n";
-static const char *const k_run_help[] = {k_run_usage, k_run_options, k_run_faults, NULL};
+static const char *const k_run_help[] = {k_run_usage, k_run_options, k_run_options2, k_run_faults,
+                                         NULL};
 
 #define RUN_MAX_TIME 4000.0f      /* s, run --map */
+#define RUN_PATH_END_TOL 1e-4f    /* m: --start / --goal against the ends of --path */
 #define SCENARIO_MAX_TIME 600.0f  /* s, run --scenario */
 
 /* run --map: the one robot of a scenario. */
@@ -117,6 +129,65 @@ static void one_robot(const options_t *o, amr_scenario_t *scn)
     r->start[1] = o->start[1];
     r->goal[0] = o->goal[0];
     r->goal[1] = o->goal[1];
+}
+
+/* --path: the path to drive from its file into xy[0..2n); the start and
+ * goal are its ends (--start and --goal, given, must be them); -1 or the
+ * exit status. */
+static int read_given(options_t *o, float *xy, uint32_t *n)
+{
+    char msg[MSG_LEN];
+    if (!path_load(o->path, xy, AMR_TRAJ_MAX_POINTS, n, msg, sizeof msg)) {
+        return usage_error(msg);
+    }
+    const float *ends[2] = {xy, xy + 2 * (*n - 1)};
+    float *opt[2] = {o->start, o->goal};
+    const bool have[2] = {o->have_start, o->have_goal};
+    static const char *const name[2] = {"--start", "--goal"};
+    for (unsigned k = 0; k < 2; ++k) {
+        if (have[k] && !(amr_distf(ends[k][0], ends[k][1], opt[k][0], opt[k][1]) <= RUN_PATH_END_TOL)) {
+            snprintf(msg, sizeof msg, "%s: field 'waypoints[%u]': (%.9g, %.9g) is not %s (%.9g, %.9g)",
+                     o->path, k == 0 ? 0u : (unsigned)(*n - 1), (double)ends[k][0],
+                     (double)ends[k][1], name[k], (double)opt[k][0], (double)opt[k][1]);
+            return usage_error(msg);
+        }
+        if (!have[k]) {
+            opt[k][0] = ends[k][0];
+            opt[k][1] = ends[k][1];
+        }
+    }
+    o->req.start[0] = o->start[0];
+    o->req.start[1] = o->start[1];
+    o->req.goal[0] = o->goal[0];
+    o->req.goal[1] = o->goal[1];
+    return -1;
+}
+
+/* --path: the one robot's mission drives xy (amr_mission_set_path); -1 or
+ * the exit status. */
+static int drive_given(const sim_world_t *w, const char *file, const float *xy, uint32_t n)
+{
+    uint32_t bad = 0;
+    amr_err_t err = amr_mission_set_path(w->robot[0].m, xy, n, &bad);
+    if (err == AMR_OK) {
+        return -1;
+    }
+    char msg[MSG_LEN];
+    const float *p = xy + 2 * (bad < n ? bad : 0u);
+    if (err == AMR_ERR_BLOCKED && bad + 1u < n) {
+        snprintf(msg, sizeof msg,
+                 "%s: field 'waypoints[%u]': the segment (%.9g, %.9g) - (%.9g, %.9g) to "
+                 "waypoints[%u] leaves %s or comes within the clearance %.9g m of an obstacle",
+                 file, (unsigned)bad, (double)p[0], (double)p[1], (double)p[2], (double)p[3],
+                 (unsigned)(bad + 1u), w->map_name, (double)w->clearance);
+    } else if (err == AMR_ERR_ARG && bad > 0u && bad < n) {
+        snprintf(msg, sizeof msg, "%s: field 'waypoints[%u]': (%.9g, %.9g) repeats the point before it",
+                 file, (unsigned)bad, (double)p[0], (double)p[1]);
+    } else {
+        snprintf(msg, sizeof msg, "%s: field 'waypoints': not a path the mission drives (%s)", file,
+                 amr_err_str(err));
+    }
+    return usage_error(msg);
 }
 
 /* A scenario robot's start and goal, checked as plan checks them. */
@@ -242,12 +313,20 @@ int cmd_run(int argc, char **argv)
     static options_t o;      /* o.objective outlives the missions that point at it */
     static amr_scenario_t scn;
     static sim_world_t w;
+    static float given[2 * AMR_TRAJ_MAX_POINTS];
+    uint32_t n_given = 0;
     int rc = parse_options(argc, argv, CMD_RUN, k_run_help, &o);
     if (rc >= 0) {
         return rc;
     }
+    if (o.path != NULL && (rc = read_given(&o, given, &n_given)) >= 0) {
+        return rc;
+    }
     memset(&w, 0, sizeof w);
     rc = setup(&w, &scn, &o);
+    if (rc < 0 && o.path != NULL) {
+        rc = drive_given(&w, o.path, given, n_given);
+    }
     if (rc < 0) {
         sim_run(&w);
         json_t *j;
@@ -255,6 +334,7 @@ int cmd_run(int argc, char **argv)
             j = sim_world_json(&w, o.have_cost ? &o.objective : NULL);
         } else {
             j = sim_robot_json(&w, &w.robot[0]);
+            jset(j, "path", o.path != NULL ? jstr(o.path) : json_null());
             sim_telemetry_json(&w, j);
             jset(j, "wall_ms", jreal(w.wall_ms));
         }

@@ -63,6 +63,7 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->ticks = 0;
     m->replans = 0;
     m->replanning = false;
+    m->path_given = false;
     m->peer_holds = 0;
     m->stalled = 0;
     m->retreats = 0;
@@ -112,6 +113,7 @@ amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y)
     m->goal[1] = y;
     m->replans = 0;
     m->replanning = false;
+    m->path_given = false;
     m->arrived_short = false;
     m->aside = AMR_MISSION_ASIDE_NONE;
     m->arrived_aside = false;
@@ -164,41 +166,22 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
     req.start[1] = pose->y;
     req.goal[0] = m->goal[0];
     req.goal[1] = m->goal[1];
-    /* Plan with the tracking margin so that the driven path keeps the
-     * clearance, and AMR_MISSION_FILLET_SLACK more so that the trajectory's
-     * fillets (built at clearance + margin) have room at corners the path
-     * wraps tightly; where that does not fit (start or goal near a wall, a
-     * passage only just wide enough) plan at clearance + margin, then at
-     * the clearance itself. */
-    float c = m->cfg.plan.clearance;
-    const float tries[3] = {c + m->cfg.tracking_margin + AMR_MISSION_FILLET_SLACK,
-                            c + m->cfg.tracking_margin, c};
-    amr_err_t err = AMR_ERR_NO_PATH;
-    float traj_c = c;
-    for (unsigned i = 0; i < 3; ++i) {
-        if (i > 0 && !(tries[i] < tries[i - 1])) {
-            continue;
-        }
-        req.clearance = tries[i];
-        err = amr_plan(&m->planner, &req, m->history, AMR_MISSION_HISTORY, &m->plan);
-        traj_c = i == 0 ? tries[1] : tries[i];
-        if (err != AMR_ERR_BLOCKED && err != AMR_ERR_NO_PATH) {
-            break;
-        }
+    amr_err_t err;
+    float traj_c = req.clearance;
+    if (m->path_given && m->aside == AMR_MISSION_ASIDE_NONE) {
+        err = amr_mission_given_path(m, pose->x, pose->y, &traj_c); /* mission_path.c */
+    } else {
+        m->path_given = false;
+        /* the tracking margin's tries and the merged bends (mission_path.c):
+         * the path the robot drives, which PATH carries */
+        float plan_c = req.clearance;
+        err = amr_mission_plan_path(&m->planner, &req, m->cfg.tracking_margin, m->cfg.robot.L,
+                                    m->history, AMR_MISSION_HISTORY, &m->plan, &plan_c, &traj_c);
+        req.clearance = plan_c;
     }
     if (m->replanning) {
         m->replanning = false;
         m->replans++;
-    }
-    if (err == AMR_OK) {
-        /* The trajectory's fillets in place of the arcs the planner wraps
-         * round corners (runs of segments shorter than the wheel base): the
-         * path the robot drives, which PATH carries. */
-        amr_plan_merge_bends(&m->planner, &m->plan, m->cfg.robot.L);
-        if (m->plan.n_points > AMR_MSGS_PATH_T_MAX_POINTS ||
-            m->plan.n_points > AMR_TRAJ_MAX_POINTS) {
-            err = AMR_ERR_CAPACITY; /* more corners than the trajectory takes */
-        }
     }
     amr_mission_pub_plan(m, &req, err == AMR_OK);
     if (err == AMR_OK) {

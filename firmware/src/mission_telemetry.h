@@ -43,6 +43,11 @@ bool amr_mission_schedule_waits(amr_mission_t *m);
 bool amr_mission_scheduled_around(amr_mission_t *m, const amr_peer_slot_t *s);
 void amr_mission_scheduled_ref(amr_mission_t *m, uint32_t j, amr_traj_ref_t *r);
 
+/* The path amr_mission_set_path gave, for the plan step from (x, y)
+ * (mission_path.c): checked again from there; *traj_c the clearance of
+ * its fillets. Clears path_given. */
+amr_err_t amr_mission_given_path(amr_mission_t *m, float x, float y, float *traj_c);
+
 /* amr_traj_sample of the mission's trajectory, remembering the last one. */
 void amr_mission_sample_ref(amr_mission_t *m, float t, amr_traj_ref_t *ref);
 

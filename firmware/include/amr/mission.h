@@ -150,6 +150,8 @@ typedef struct {
     uint32_t ticks;
     uint32_t replans;            /* plans after the first one */
     bool replanning;             /* the coming plan is a replan */
+    bool path_given;             /* the coming plan drives the path amr_mission_set_path gave
+                                    (in the padding before history: amr_mission_t keeps its size) */
     float history[AMR_MISSION_HISTORY]; /* best cost per iteration of the last plan */
     uint8_t msg[AMR_MISSION_MSG_BYTES]; /* encoding buffer for telemetry */
     char channel[32];
@@ -200,6 +202,32 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
 
 /* Idle -> plan: the next step plans from the pose the HAL reports. */
 amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y);
+
+/* -> plan, with the path to drive instead of planning one: xy[0..2n)
+ * (x, y of n points, 2 .. AMR_TRAJ_MAX_POINTS, as amr_sim plan prints
+ * them), its last point the goal. The next step builds the trajectory
+ * through it (fillets at clearance + tracking margin where the path keeps
+ * that, else at the clearance) from the pose (within goal_tolerance of
+ * xy[0], which it replaces), or faults (AMR_ERR_ARG, AMR_ERR_BLOCKED).
+ * Replans plan as usual. AMR_ERR_CAPACITY for too many points, AMR_ERR_ARG
+ * for fewer than 2, a non-finite or repeated point, AMR_ERR_BLOCKED when a
+ * segment is not free at the clearance (the exact check,
+ * amr_segment_free), AMR_ERR_STATE while tracking (in PLAN it replaces
+ * the plan not yet made, and the goal); *bad (may
+ * be NULL) the index of the point, or of the segment's first point, at
+ * fault (n for too many points). */
+amr_err_t amr_mission_set_path(amr_mission_t *m, const float *xy, uint32_t n, uint32_t *bad);
+
+/* The path a mission plans for req (start, goal, clearance c): planned at
+ * c + margin + AMR_MISSION_FILLET_SLACK, where that finds none at
+ * c + margin, then at c; its bends merged (runs of segments shorter than
+ * max_seg, the wheel base); AMR_ERR_CAPACITY beyond AMR_TRAJ_MAX_POINTS.
+ * *plan_c the clearance it was planned at, *traj_c the one the
+ * trajectory's fillets take. `amr_sim plan --tracking-margin` plans with
+ * it, so the path is the one `amr_sim run` drives. */
+amr_err_t amr_mission_plan_path(amr_planner_t *pl, const amr_plan_request_t *req, float margin,
+                                float max_seg, float *history, uint32_t history_cap,
+                                amr_plan_result_t *res, float *plan_c, float *traj_c);
 
 /* One control period: reads the pose, plans or computes and sends the
  * wheel command. Returns the state after the step. */

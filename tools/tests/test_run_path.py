@@ -1,0 +1,116 @@
+"""One path (issue 15, item 7): `amr_sim plan --tracking-margin M` plans as a run's mission
+does (amr_mission_plan_path), and `amr_sim run --path PLAN.json` drives the path a plan printed
+(amr_mission_set_path) instead of planning one. With the run's margin (0.05 m) the two agree
+point for point, and a run of that path drives exactly what a plain run drives. A path that
+collides, a malformed file or too many points are refused with one line, exit 1."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MAP = os.path.join(ROOT, "maps", "case_a.yaml")
+CASE_A = ["--map", MAP, "--start", "0.75,7.5", "--goal", "4.7,3.0"]
+RUN_MARGIN = "0.05"  # amr_mission_config_default's tracking_margin
+
+
+def sim(amr_sim: str, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([amr_sim, *args], capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def planned(amr_sim, tmp_path_factory) -> tuple[dict, str]:
+    p = sim(amr_sim, "plan", *CASE_A, "--tracking-margin", RUN_MARGIN)
+    assert p.returncode == 0, p.stderr
+    path = str(tmp_path_factory.mktemp("plan") / "plan.json")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(p.stdout)
+    return json.loads(p.stdout), path
+
+
+def test_plan_with_the_margin_is_the_path_run_drives(amr_sim, planned):
+    plan, _ = planned
+    run = sim(amr_sim, "run", *CASE_A, "--lcm-url", "none")
+    assert run.returncode == 0, run.stderr
+    r = json.loads(run.stdout)
+    assert plan["waypoints"] == r["waypoints"]  # point for point
+    assert plan["length"] == r["planned_length"]
+    assert plan["tracking_margin"] == pytest.approx(0.05)
+    assert plan["planning_clearance"] >= r["clearance"]
+    # without the margin, plan answers another question (a shorter path, its arcs unmerged)
+    plain = json.loads(sim(amr_sim, "plan", *CASE_A).stdout)
+    assert plain["waypoints"] != r["waypoints"]
+
+
+def test_run_path_drives_what_a_plain_run_drives(amr_sim, planned):
+    _, path = planned
+    plain = json.loads(sim(amr_sim, "run", *CASE_A, "--lcm-url", "none").stdout)
+    p = sim(amr_sim, "run", "--map", MAP, "--path", path, "--lcm-url", "none")
+    assert p.returncode == 0, p.stderr
+    given = json.loads(p.stdout)
+    assert given["path"] == path and plain["path"] is None
+    for k in ("waypoints", "final_pose", "duration_s", "driven_length", "planned_length",
+              "max_cross_track", "max_angular_acceleration", "limit_violations"):
+        assert given[k] == plain[k], k
+    # --start and --goal, when given, are the path's ends
+    same = sim(amr_sim, "run", *CASE_A, "--path", path, "--lcm-url", "none")
+    assert same.returncode == 0 and json.loads(same.stdout)["final_pose"] == plain["final_pose"]
+
+
+def refused(amr_sim: str, *args: str) -> str:
+    p = sim(amr_sim, "run", *args, "--lcm-url", "none")
+    assert p.returncode == 1 and p.stdout == ""
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    return lines[0]
+
+
+def write(tmp_path, name: str, text: str) -> str:
+    f = tmp_path / name
+    f.write_text(text)
+    return str(f)
+
+
+def test_a_colliding_path_is_refused(amr_sim, tmp_path):
+    # straight from start to goal: through the obstacles of Case A
+    f = write(tmp_path, "straight.json", json.dumps({"waypoints": [[0.75, 7.5], [4.7, 3.0]]}))
+    line = refused(amr_sim, "--map", MAP, "--path", f)
+    assert f in line and "waypoints[0]" in line and "clearance" in line
+
+
+def test_malformed_or_unfit_paths_are_refused_with_one_line(amr_sim, tmp_path, planned):
+    plan, path = planned
+    cases = {
+        "broken.json": ('{"waypoints": [[0.75, 7.5], [4.7, 3.0]', "not a JSON file"),
+        "list.json": ("[1, 2]", "not a JSON object"),
+        "nowp.json": ('{"success": true}', "field 'waypoints': missing"),
+        "failed.json": ('{"success": false, "waypoints": []}', "field 'success'"),
+        "text.json": ('{"waypoints": [[0.75, "a"], [4.7, 3.0]]}', "field 'waypoints[0][1]'"),
+        "triple.json": ('{"waypoints": [[0.75, 7.5, 0], [4.7, 3.0]]}', "field 'waypoints[0]'"),
+        "one.json": ('{"waypoints": [[0.75, 7.5]]}', "1 points"),
+        "many.json": (json.dumps({"waypoints": [[0.75 + 0.01 * i, 7.5] for i in range(35)]}),
+                      "35 points"),
+        "twice.json": (json.dumps({"waypoints": [plan["waypoints"][0], *plan["waypoints"]]}),
+                       "repeats the point before it"),
+    }
+    for name, (text, what) in cases.items():
+        f = write(tmp_path, name, text)
+        line = refused(amr_sim, "--map", MAP, "--path", f)
+        assert f in line and what in line, (name, line)
+    assert "--start" in refused(amr_sim, "--map", MAP, "--path", path, "--start", "0.8,7.5")
+    assert "--scenario" in refused(amr_sim, "--scenario",
+                                   os.path.join(ROOT, "maps", "scenarios", "case_b.yaml"),
+                                   "--path", path)
+    assert "missing --map" in refused(amr_sim, "--path", path)
+
+
+def test_plan_margin_takes_only_a_mission_planner_and_a_range(amr_sim):
+    for bad, what in ((["--algo", "astar"], "--tracking-margin"),
+                      (["--tracking-margin", "-1"], "--tracking-margin: '-1'")):
+        args = [*CASE_A, "--tracking-margin", RUN_MARGIN, *bad] if bad[0] == "--algo" else \
+            [*CASE_A, *bad]
+        p = sim(amr_sim, "plan", *args)
+        assert p.returncode == 1 and what in p.stderr and len(p.stderr.strip().splitlines()) == 1
