@@ -37,6 +37,7 @@ from typing import Sequence
 import numpy as np
 
 from amrtools import amrmap
+from amrtools.paths import write_atomic
 
 MAX_SIDE = 4096  # AMR_MAP_MAX_SIDE in firmware/include/amr/config.h
 
@@ -165,10 +166,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (OSError, ValueError, TypeError, KeyError) as exc:
         print(f"map2c: {exc}", file=sys.stderr)
         return 1
-    tmp = args.output + ".tmp"
-    with open(tmp, "w", encoding="ascii") as f:
-        f.write(text)
-    os.replace(tmp, args.output)
+    write_atomic(args.output, text)
     return 0
 
 

@@ -27,6 +27,15 @@ def repo_path(*parts: str) -> str:
     return os.path.join(REPO, *parts)
 
 
+def write_atomic(path: str, text: str, encoding: str = "ascii") -> None:
+    """TEXT into PATH whole or not at all (a temporary file beside it, then renamed): a build
+    that stops half-way never leaves a truncated generated source."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding=encoding) as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
 def write_output(path: str, text: str) -> None:
     """A report: to PATH, or to stdout for '-'."""
     if path == "-":

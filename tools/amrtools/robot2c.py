@@ -31,6 +31,7 @@ import numpy as np
 import yaml
 
 from amrtools.map2c import _hex32
+from amrtools.paths import write_atomic
 
 BODY = ("wheel_radius", "axle_length", "mass", "inertia")
 LIMITS = ("speed", "acceleration", "angular_speed", "angular_acceleration", "wheel_speed",
@@ -117,10 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (OSError, ValueError, yaml.YAMLError) as exc:
         print(f"robot2c: {exc}".splitlines()[0], file=sys.stderr)
         return 1
-    tmp = args.output + ".tmp"
-    with open(tmp, "w", encoding="ascii") as f:
-        f.write(text)
-    os.replace(tmp, args.output)
+    write_atomic(args.output, text)
     return 0
 
 

@@ -180,10 +180,12 @@ def test_run_map_is_a_one_robot_scenario(amr_sim: str, tmp_path, extra: list[str
     assert rc_m in (0, 2) and rc_s == rc_m, (err_m, err_s)
     robot = j_s["robots"][0]
     timing = {"plan_ms", "wall_ms"}
+    run_level = {"path", "robot_model"}  # of the run as a whole: the scenario's summary has them once
     for key, value in j_m.items():
-        if key in timing or key.startswith("telemetry_"):
+        if key in timing or key in run_level or key.startswith("telemetry_"):
             continue
         assert robot[key] == value, key
+    assert j_s["robot_model"] == j_m["robot_model"] and j_m["path"] is None
     assert j_s["ticks"] == j_m["ticks"] and j_s["success"] == j_m["success"]
     if "--paper" in extra:
         assert robot["paper"] is True and robot["algorithm"] == "pso"
