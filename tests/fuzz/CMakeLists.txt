@@ -47,7 +47,19 @@ target_include_directories(amr_fuzz_peers PUBLIC ${PROJECT_BINARY_DIR}/lcmtypes)
 target_compile_options(amr_fuzz_peers PRIVATE -fsanitize=fuzzer-no-link ${AMR_FUZZ_SANITIZE})
 target_link_libraries(amr_fuzz_peers PUBLIC amr_fuzz_loaders amr_hal_headers lcm-coretypes amr_core)
 
-set(AMR_FUZZ_TARGETS map_yaml map_png movingai_map movingai_scen scenario uart_frame peer_state)
+# The robot description loader (its JSON echo needs jansson) and the firmware's model
+# check (robot_model.c, in amr_core).
+add_library(amr_fuzz_robot STATIC
+  ${PROJECT_SOURCE_DIR}/sim_host/robot_load.c
+  ${PROJECT_SOURCE_DIR}/sim_host/json_out.c
+  ${PROJECT_SOURCE_DIR}/sim_host/output.c)
+target_compile_definitions(amr_fuzz_robot PRIVATE _POSIX_C_SOURCE=200809L)
+target_compile_options(amr_fuzz_robot PRIVATE -fsanitize=fuzzer-no-link ${AMR_FUZZ_SANITIZE})
+target_link_libraries(amr_fuzz_robot PUBLIC amr_fuzz_loaders amr_hal_headers amr_core
+                      PkgConfig::JANSSON)
+
+set(AMR_FUZZ_TARGETS map_yaml map_png movingai_map movingai_scen scenario uart_frame peer_state
+    robot_model)
 set(AMR_FUZZ_SECONDS 8 CACHE STRING "Seconds each ctest fuzz_<target> run fuzzes for")
 # All harnesses (the "fuzz" build preset builds this target only).
 add_custom_target(amr_fuzz)
@@ -61,6 +73,8 @@ foreach(target ${AMR_FUZZ_TARGETS})
   target_link_libraries(${exe} PRIVATE amr_fuzz_loaders)
   if(target STREQUAL "peer_state")
     target_link_libraries(${exe} PRIVATE amr_fuzz_peers)
+  elseif(target STREQUAL "robot_model")
+    target_link_libraries(${exe} PRIVATE amr_fuzz_robot)
   endif()
   amr_strict(${exe})
   target_compile_options(${exe} PRIVATE -Wno-double-promotion)
