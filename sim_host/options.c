@@ -15,7 +15,7 @@ enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
     O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET,
     O_TRACKING_MARGIN, O_ROBOT_MODEL, O_ROBOT,
-    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_PATH, O_FAULT,
+    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_REFERENCE_CSV, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_PATH, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
 };
@@ -61,6 +61,7 @@ static const opt_def_t k_opts[] = {
     {"realtime", no_argument, O_REALTIME, R},
     {"untimed", no_argument, O_UNTIMED, R},
     {"log", required_argument, O_LOG, R},
+    {"reference-csv", required_argument, O_REFERENCE_CSV, R},
     {"lcm-url", required_argument, O_LCM_URL, R},
     {"heading", required_argument, O_HEADING, R},
     {"tracker-gain", required_argument, O_TRACKER_GAIN, R},
@@ -198,6 +199,7 @@ static bool read_run(int id, const char *opt, const char *v, options_t *o, char 
         return bounded_float(opt, v, 0.0f, HOST_TIME_MAX, true, &o->peer_timeout, msg, len);
     case O_PEER_DROP: return bounded_float(opt, v, 0.0f, 0.9f, false, &o->peer_drop, msg, len);
     case O_LOG: o->log = v; return true;
+    case O_REFERENCE_CSV: o->reference_csv = v; return true;
     case O_LCM_URL: o->lcm_url = v; return true;
     case O_HEADING:
         o->have_heading = true;

@@ -50,6 +50,7 @@ typedef struct {
     bool untimed;            /* --untimed: no timing around the robots of higher priority */
     float peer_drop;         /* probability a peer STATE is dropped on receipt, [0, 0.9] */
     const char *log;
+    const char *reference_csv; /* --reference-csv FILE (ref_csv.h), NULL when not given */
     const char *lcm_url;
     float heading;
     bool have_heading;

@@ -94,6 +94,10 @@ static const char k_run_options2[] =
     "  --peer-drop P     drop each peer STATE a robot receives with probability P,\n"
     "                    [0, 0.9] (default 0; seeded --fault-seed)\n"
     "  --log FILE.lcm    write every message into an LCM log file\n"
+    "  --reference-csv FILE  host only: write every reference the missions build\n"
+    "                    (each robot, first plan and replans) sampled at 1 kHz of\n"
+    "                    trajectory time by amr_traj_sample, one CSV row a sample:\n"
+    "                    robot,traj,built_s,t,x,y,theta,v,w,s (sim_host/ref_csv.h)\n"
     "  --lcm-url URL     publish live (default " AMR_LCM_DEFAULT_URL ",\n"
     "                    best effort; none with --scenario; 'none' to switch it off)\n"
     SIM_FAULTS_HELP;
@@ -355,6 +359,12 @@ int cmd_run(int argc, char **argv)
     if (rc < 0 && o.path != NULL) {
         rc = drive_given(&w, o.path, given, n_given);
     }
+    static ref_csv_t ref;
+    char msg[MSG_LEN];
+    if (rc < 0 && !ref_csv_open(&ref, o.reference_csv, msg, sizeof msg)) {
+        rc = usage_error(msg);
+    }
+    w.ref_csv = ref.f != NULL ? &ref : NULL;
     if (rc < 0) {
         sim_run(&w);
         json_t *j;
@@ -372,10 +382,10 @@ int cmd_run(int argc, char **argv)
             rc = EXIT_FAILURE; /* its line is out */
         }
     }
+    rc = ref_csv_close(&ref, rc);
     bool log_ok = lcm_out_close(&w.out);
     amr_host_map_free(&w.hm);
     if (!log_ok && rc != EXIT_FAILURE) {
-        char msg[MSG_LEN];
         snprintf(msg, sizeof msg, "--log: write to '%s' failed: %s (the log is incomplete)", o.log,
                  strerror(w.out.log_err));
         return usage_error(msg);

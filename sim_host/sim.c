@@ -204,13 +204,17 @@ static void deliver_local(sim_world_t *w)
     }
 }
 
-/* The firmware's work of period k (starting at time t). */
-static void step_robot(sim_robot_t *r, uint32_t k, float t)
+/* The firmware's work of period k (starting at time t); a reference
+ * built in it (PLAN -> TRACK) goes to --reference-csv. */
+static void step_robot(sim_robot_t *r, uint32_t k, float t, ref_csv_t *ref_csv)
 {
     double tp = now_ms();
     bool planning = r->m->state == AMR_MISSION_PLAN;
     amr_mission_state_t st = amr_drive_step(&r->drive, r->m);
     if (planning) r->plan_ms += now_ms() - tp;
+    if (planning && st == AMR_MISSION_TRACK && ref_csv != NULL) {
+        ref_csv_write(ref_csv, r->id, r->refs_written++, t, &r->m->traj);
+    }
     float th;
     if (k == 0 && !r->has_theta && amr_drive_start_heading(&r->drive, r->m, &th)) {
         hal_host_set_pose(&r->hal, r->hal.pose.x, r->hal.pose.y, th); /* start aligned with the path */
@@ -302,7 +306,7 @@ void sim_run(sim_world_t *w)
         bool passes = false, under_way = false, ticked = true;
         for (uint32_t i = 0; i < w->n; ++i) {
             if (!w->robot[i].local) continue;
-            step_robot(&w->robot[i], k, t);
+            step_robot(&w->robot[i], k, t, w->ref_csv);
             passes = passes || amr_drive_period_passes(&w->robot[i].drive);
         }
         for (uint32_t i = 0; i < w->n && passes && ticked; ++i) {

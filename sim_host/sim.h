@@ -27,6 +27,7 @@
 #include "map_load.h"
 #include "motion.h"
 #include "planners.h"
+#include "ref_csv.h"
 #include "robot_load.h"
 #include "scenario_load.h"
 
@@ -64,6 +65,7 @@ typedef struct {
     bool collision_free;     /* every period's true segment kept the clearance */
     uint32_t collision_ticks;
     float arrival_s;         /* simulated time of arrival, -1 before */
+    uint32_t refs_written;   /* references written to --reference-csv */
     hal_peer_t pending;      /* the STATE it published last (for the peers) */
     bool have_pending;
     hal_peer_traj_t traj;    /* the TRAJ it published last */
@@ -119,6 +121,7 @@ typedef struct {
     const char *set_text;    /* --set as given ("" when none) */
     uint32_t late_periods;   /* --realtime: periods that ended after their time */
     uint32_t max_ticks;      /* periods before the loop gives up */
+    ref_csv_t *ref_csv;      /* --reference-csv: each reference built, NULL for none */
     uint32_t ticks;          /* periods that passed */
     float min_sep;           /* smallest distance between two robots, INFINITY alone */
     double wall_ms;
