@@ -19,6 +19,8 @@
 #   make reproduce  every claim of the paper tested in three settings, with a verdict
 #                 (docs/reproduction.md; the reference-curve section of maps/README.md)
 #   make robustness  Case A under plant faults (docs/reports/robustness.md)
+#   make motion-report  the motion against issue 15's targets: limits per period and at
+#                 1 kHz, TOPP-RA, errors, clearance (docs/reports/motion.md)
 #   make target   the Cortex-M4F firmware images (build/cortex-m4)
 #   make test-target  the images under QEMU mps2-an386 against the host
 #   make target-report  flash, RAM, stack, instructions (docs/reports/target_budget.md)
@@ -235,6 +237,15 @@ bench-fleet: build
 # Case A under each plant fault, 20 seeds (docs/reports/robustness.md, about 1 min).
 robustness: build
 	AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.robustness --amr-sim $(AMR_SIM) --out docs/reports/robustness.md
+
+# Where the motion stands against issue 15's targets (amrtools.motion_report ->
+# docs/reports/motion.md): Case A, Case B, the dynamic door and box, 60 generated maps, each run
+# with --log and --reference-csv; limits per control period and on the reference at 1 kHz,
+# TOPP-RA's time-optimal duration, final error, cross-track, clearance (about 1-2 min, 2 processes).
+motion-report: build
+	AMR_LCMTYPES=$(abspath $(BUILD))/lcmtypes $(PY) -m amrtools.motion_report --amr-sim $(AMR_SIM) --out docs/reports/motion.md
+
+.PHONY: motion-report
 
 # Core performance (amrtools.bench_core -> docs/reports/performance_core.md): Case A
 # per algorithm (process and plan times, callgrind instruction counts) and
