@@ -306,9 +306,12 @@ def verdicts(r: dict[str, Any]) -> dict[str, tuple[bool, str]]:
     return {
         "0 violations per period": (per == 0, f"{r['violations_json']} / {r['period']['any']}"),
         "0 violations at 1 kHz": (r["ref"]["any"] == 0, f"{r['ref']['any']}"),
-        "duration <= 1.05 x TOPP-RA": (r["ratio"] <= RATIO_MAX, f"{r['ratio']:.3f}"
-                                       if math.isfinite(r["ratio"]) else "no reference"
-                                       if not r["references"] else "TOPP-RA infeasible"),
+        # a reference faster than TOPP-RA's because it breaks a limit does not meet it
+        "duration <= 1.05 x TOPP-RA": (
+            r["ratio"] <= RATIO_MAX and r["ref"]["any"] == 0,
+            (f"{r['ratio']:.3f}" + (", limits broken" if r["ref"]["any"] else ""))
+            if math.isfinite(r["ratio"]) else "no reference" if not r["references"]
+            else "TOPP-RA infeasible"),
         "final error <= 2 cm": (fe <= FINAL_ERROR_MAX, f"{fe * 100:.2f} cm"),
         "cross-track <= 3 cm": (ct <= CROSS_TRACK_MAX, f"{ct * 100:.2f} cm"),
         "clearance kept": (r["clearance_worst"] <= CLEARANCE_TOL,
@@ -378,16 +381,20 @@ def suite_summary(rows: Sequence[dict[str, Any]]) -> list[str]:
     num = {"0 violations per period": lambda r: max(r["violations_json"], r["period"]["any"]),
            "0 violations at 1 kHz": lambda r: r["ref"]["any"],
            "duration <= 1.05 x TOPP-RA": lambda r: r["ratio"],
-           "final error <= 2 cm": lambda r: (r["final_error"] or math.inf) * 100,
+           "final error <= 2 cm": lambda r: (math.inf if r["final_error"] is None
+                                             else r["final_error"]) * 100,
            "cross-track <= 3 cm": lambda r: max(r["cross_track"], r["cross_track_json"] or 0) * 100,
            "clearance kept": lambda r: r["clearance_worst"] * 1000}
     unit = {"final error <= 2 cm": " cm", "cross-track <= 3 cm": " cm", "clearance kept": " mm"}
     for t in TARGETS:
         met = sum(1 for r in rows if verdicts(r)[t][0])
         vals = np.array([num[t](r) for r in rows], dtype=float)
-        worst = np.nanmax(vals)
-        out.append(f"| {t} | {met} of {len(rows)} | {np.nanmedian(vals):.3g}{unit.get(t, '')} | "
-                   f"{worst:.3g}{unit.get(t, '')} |")
+        fin = vals[np.isfinite(vals)]
+        worst = f"{fin.max():.3g}{unit.get(t, '')}" if len(fin) else "-"
+        if len(fin) < len(vals):
+            worst += f" ({len(vals) - len(fin)} without a value)"
+        med = f"{np.median(fin):.3g}{unit.get(t, '')}" if len(fin) else "-"
+        out.append(f"| {t} | {met} of {len(rows)} | {med} | {worst} |")
     kin = np.array([r["ratio_kin"] for r in rows])
     out.append(f"| (ours / TOPP-RA under the generator's own limits) | - | {np.nanmedian(kin):.3f} "
                f"| {np.nanmax(kin):.3f} |")
@@ -461,7 +468,8 @@ def findings(rows: Sequence[dict[str, Any]]) -> list[str]:
         f"must slow down to nearly a stop at each curvature jump (continuous w needs sd = 0 there; "
         f"on the 5 mm grid it gets a few cm/s), so ours / TOPP-RA is median "
         f"{np.nanmedian(full):.3f}: below 1, which is not 'faster than optimal' but the limits "
-        "broken; the ratio target only means something once the violations are 0.",
+        "broken; the ratio target only means something once the violations are 0, so the "
+        "verdicts count it as met only with 0 violations at 1 kHz.",
     ]
 
 
