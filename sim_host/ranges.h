@@ -41,7 +41,9 @@
 #define HOST_HEADING_MAX 6.2832  /* rad: |--heading|, |theta| of a scenario start (2 pi, up) */
 #define HOST_TIME_MAX 36000      /* s: --max-time, --peer-timeout, event times */
 #define HOST_WEIGHT_MAX 1000     /* --cost weights: [0, 1000] */
-/* a robot description (robots/NAME.yaml), each value in (0, max] */
+/* a robot description (robots/NAME.yaml), each value in (0, max] and at
+ * least HOST_ROBOT_MIN in its unit (a float of less may be 0 or subnormal) */
+#define HOST_ROBOT_MIN 1e-6
 #define HOST_WHEEL_RADIUS_MAX 1  /* m: wheel_radius */
 #define HOST_AXLE_MAX 5          /* m: axle_length */
 #define HOST_MASS_MAX 1000       /* kg: mass */

@@ -57,6 +57,10 @@ static amr_err_t get_positive(yaml_ev_t *c, const char *label, const robot_value
     if (rc == AMR_OK && !(d > 0.0 && d <= v->max)) {
         rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is out of range (0, %g] %s",
                        c->path, label, sh->s, v->max, v->unit);
+    } else if (rc == AMR_OK && d < HOST_ROBOT_MIN) {
+        /* a float of it may be 0 or subnormal, and what follows from it (2 v / L) infinite */
+        rc = host_fail(&c->msg, AMR_ERR_FORMAT, "%s: field '%s': value '%s' is below %g %s: too small for a robot",
+                       c->path, label, sh->s, HOST_ROBOT_MIN, v->unit);
     }
     *out = rc == AMR_OK ? (float)d : 0.0f; /* d fits a float: yaml_ev_get_float */
     return rc;

@@ -197,9 +197,11 @@ static int drive_given(const sim_world_t *w, const char *file, const float *xy, 
     return usage_error(msg);
 }
 
-/* A scenario robot's start and goal, checked as plan checks them. */
+/* A scenario robot's start and goal, checked as plan checks them (with
+ * --path FILE, given_path, they are the path's ends: named as its). */
 static int check_robot(const sim_world_t *w, const char *scn_path, uint32_t i,
-                       const amr_scn_robot_t *sr, const amr_plan_request_t *base)
+                       const amr_scn_robot_t *sr, const amr_plan_request_t *base,
+                       const char *given_path)
 {
     char msg[MSG_LEN];
     amr_problem_t check = {&w->hm.map, {sr->start[0], sr->start[1]}, {sr->goal[0], sr->goal[1]},
@@ -207,6 +209,16 @@ static int check_robot(const sim_world_t *w, const char *scn_path, uint32_t i,
     amr_err_t bad = amr_baseline_check(&check);
     if (bad == AMR_OK) {
         return -1;
+    }
+    if (given_path != NULL && bad == AMR_ERR_RANGE) {
+        amr_problem_t first = check;
+        first.goal[0] = sr->start[0]; /* the start alone */
+        first.goal[1] = sr->start[1];
+        bool start_bad = amr_baseline_check(&first) == AMR_ERR_RANGE;
+        const float *p = start_bad ? sr->start : sr->goal;
+        snprintf(msg, sizeof msg, "%s: field 'waypoints': its %s point (%.9g, %.9g) is outside the map %s",
+                 given_path, start_bad ? "first" : "last", (double)p[0], (double)p[1], w->map_name);
+        return usage_error(msg);
     }
     if (scn_path == NULL) {
         amr_plan_request_t req = *base;
@@ -237,7 +249,7 @@ static int add_robots(sim_world_t *w, const amr_scenario_t *scn, const options_t
             sr.has_theta = true;
             sr.start_theta = o->heading;
         }
-        int rc = check_robot(w, scn_path, i, &sr, &o->req);
+        int rc = check_robot(w, scn_path, i, &sr, &o->req, o->path);
         if (rc >= 0) {
             return rc;
         }

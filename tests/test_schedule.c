@@ -247,7 +247,7 @@ START_TEST(a_peer_parked_at_the_goal_for_ever_leaves_no_schedule)
     amr_sched_peer_t p = crossing(10, 0, 0.9f, 2.0f, 0.1f, 5, -1.0f, 2.0f, 0.3f);
     amr_sched_t s;
     ck_assert_int_eq(amr_sched_plan(&g_ws, 10, 0, &p, 1, &s), AMR_ERR_NO_PATH);
-    ck_assert_uint_gt(s.rows, 1000); /* the whole horizon */
+    ck_assert_uint_eq(s.rows, 1); /* known before the sweep: the goal is never safe */
     p.keep_end = 0.05f; /* parked 0.1 m off it, kept 0.05 m once there: it may come */
     ck_assert_int_eq(amr_sched_plan(&g_ws, 10, 0, &p, 1, &s), AMR_OK);
 }
@@ -263,6 +263,34 @@ START_TEST(a_peer_crossing_the_goal_later_delays_the_arrival)
     ck_assert_int_eq(amr_sched_plan(&g_ws, 10, 0, &p, 1, &s), AMR_OK);
     ck_assert_uint_ge(s.arrival, 18);
     ck_assert_uint_eq(s.arrival, brute_force(st, 10, &p, 1, 0, 24));
+}
+END_TEST
+
+START_TEST(far_peers_do_not_count_and_a_late_goal_crossing_is_waited_for)
+{
+    /* 100 stations; one peer crosses the goal around period 900, thirteen
+     * more stand 500 m away: the far ones change nothing (nor does a long
+     * reference they would once have made untimeable), the crossing is
+     * waited for with the robot short of the goal */
+    float *st = line_stations(100, 0.0f);
+    amr_sched_peer_t p[14];
+    p[0] = crossing(100, 0, 9.9f, -2.0f, 2.0f, 3, 880.0f, 20.0f, 0.3f);
+    for (uint32_t i = 1; i < 14; ++i) {
+        p[i] = crossing(100, i, 500.0f, 500.0f, 501.0f, 2, 0.0f, 2000.0f, 0.3f);
+    }
+    if (AMR_MAX_ROBOTS - 1u < 14u) {
+        return;
+    }
+    amr_sched_t one, all;
+    ck_assert_int_eq(amr_sched_plan(&g_ws, 100, 0, p, 1, &one), AMR_OK);
+    ck_assert_int_eq(amr_sched_plan(&g_ws, 100, 0, p, 14, &all), AMR_OK);
+    ck_assert_uint_eq(one.arrival, all.arrival);
+    ck_assert_uint_gt(all.arrival, 900);
+    ck_assert(ref_check_sched(st, 100, p, 14, &all));
+    line_stations(460, 0.0f); /* 92 s of reference: more stations than rows once */
+    amr_sched_peer_t far = crossing(460, 0, 500.0f, 500.0f, 501.0f, 2, 0.0f, 1.0f, 0.3f);
+    ck_assert_int_eq(amr_sched_plan(&g_ws, 460, 0, &far, 1, &all), AMR_OK);
+    ck_assert_uint_eq(all.arrival, 459);
 }
 END_TEST
 
@@ -384,6 +412,7 @@ static Suite *suite(void)
     tcase_add_test(tc, waits_at_rest_before_a_crossing);
     tcase_add_test(tc, a_peer_parked_at_the_goal_for_ever_leaves_no_schedule);
     tcase_add_test(tc, a_peer_crossing_the_goal_later_delays_the_arrival);
+    tcase_add_test(tc, far_peers_do_not_count_and_a_late_goal_crossing_is_waited_for);
     tcase_add_test(tc, head_on_is_trapped);
     tcase_add_test(tc, more_runs_of_waits_than_kept);
     tcase_add_test(tc, capacity_and_bad_arguments);

@@ -449,7 +449,7 @@ static bool makes_way(amr_mission_t *m, const amr_peer_slot_t *s, bool parked, f
     if (s->id > m->cfg.robot_id || m->sched_mode == AMR_MISSION_SCHED_TIMED) {
         return false; /* timed around it */
     }
-    if (m->cfg.schedule) {
+    if (m->cfg.schedule && m->sched_mode == AMR_MISSION_SCHED_UNTIMED) {
         return true; /* no timing around it found: out of its way */
     }
     amr_traj_ref_t now;
@@ -601,7 +601,7 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
         }
     }
     if (m->sched_mode == AMR_MISSION_SCHED_NONE) {
-        amr_mission_schedule(m, pose.theta, 0u, true);
+        amr_mission_schedule(m, pose.theta, true);
     } else {
         amr_mission_schedule_check(m, pose.theta);
     }

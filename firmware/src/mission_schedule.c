@@ -45,16 +45,21 @@ bool amr_mission_off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const a
 }
 
 /* The shared trajectory of the peer of slot s, when it is one the robot
- * plans around: a moving peer, whose trajectory it could have sent, of
- * higher priority, or making way for this robot; while this robot makes
- * way for a peer, that one has lower priority (it waits for it). */
+ * plans around: a moving peer, whose trajectory it could have sent, made
+ * no later than the guard's clock slack from now, of higher priority or
+ * making way for this robot. (A robot that makes way is timed around
+ * nobody: amr_mission_schedule.) */
 static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
 {
     if (!amr_mission_peer_moving(s->state) || !peer_traj(m, s, t)) {
         return false;
     }
-    bool yielded_to = m->aside == AMR_MISSION_ASIDE_GOING && m->aside_for == s->id;
-    return (s->id < m->cfg.robot_id && !yielded_to) || t->making_way_for == m->cfg.robot_id;
+    uint64_t now = hal_time_us(m->hal);
+    float slack_us = m->cfg.peer_guard.clock_slack_s * 1e6f;
+    if (t->utime > now && (float)(t->utime - now) > slack_us) {
+        return false; /* from the future: not believed */
+    }
+    return s->id < m->cfg.robot_id || t->making_way_for == m->cfg.robot_id;
 }
 
 /* What the schedule depends on: the ids and sequence numbers of the
@@ -107,6 +112,7 @@ static uint32_t gather(amr_mission_t *m, amr_sched_ws_t *ws, uint32_t n_st, amr_
         p->x = xy;
         p->y = xy + t.n_points;
         p->n = t.n_points;
+        /* t.utime <= now + the clock slack (constraint): no overflow */
         p->t0 = (float)((int64_t)t.utime - now) * 1e-6f / ts;
         p->dt = t.dt / ts;
         p->keep = keep + t.max_deviation;
@@ -180,17 +186,21 @@ static bool same_timing(const amr_sched_t *a, uint32_t ta, const amr_sched_t *b,
     return true;
 }
 
-void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish)
+void amr_mission_schedule(amr_mission_t *m, float theta, bool publish)
 {
     amr_sched_ws_t *ws = &m->planner.ws.sched;
     const float ts = hal_period_s(m->hal);
-    uint32_t hold = extra_hold + align_periods(m, theta);
+    uint32_t hold = align_periods(m, theta);
     hold = hold < 65535u ? hold : 65535u;
     uint32_t n_st = station_count(m, ts);
     amr_sched_t s;
     amr_err_t err = AMR_ERR_CAPACITY;
     m->sched_key = constraints_key(m);
-    if (m->cfg.schedule) {
+    /* a robot making way goes first: timed around nobody (so no cycle of
+     * timings: the one it makes way for is timed around it), the peer
+     * rules keep it safe */
+    bool timing = m->cfg.schedule && m->aside != AMR_MISSION_ASIDE_GOING;
+    if (timing) {
         m->schedules++;
         uint32_t n_peers = 0;
         if (m->peers.n > 0u && stations(m, ws, n_st, ts)) {
@@ -204,20 +214,21 @@ void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bo
         }
     }
     if (err != AMR_OK) {
-        m->sched_failures += m->cfg.schedule ? 1u : 0u;
+        m->sched_failures += timing ? 1u : 0u;
         untimed(&s, n_st, hold);
     }
     uint8_t mode = err == AMR_OK ? AMR_MISSION_SCHED_TIMED : AMR_MISSION_SCHED_UNTIMED;
     bool changed = publish || mode != m->sched_mode ||
                    !same_timing(&m->sched, m->sched_tick0, &s, m->ticks);
+    if (!changed) {
+        return; /* the timing shared stands, and so does its origin */
+    }
     m->sched = s;
     m->sched_mode = mode;
     m->sched_tick0 = m->ticks;
     m->sched_t0 = m->t;
-    if (changed) {
-        m->trajs++;
-        amr_mission_pub_traj(m);
-    }
+    m->trajs++;
+    amr_mission_pub_traj(m);
 }
 
 void amr_mission_schedule_check(amr_mission_t *m, float theta)
@@ -227,9 +238,9 @@ void amr_mission_schedule_check(amr_mission_t *m, float theta)
     float planned = m->sched_t0 + (float)amr_sched_station(&m->sched, j) * ts;
     bool late = m->t < m->sched_t0 + (float)m->sched.arrival * ts && planned - m->t > 0.5f * ts;
     if (late) {
-        amr_mission_schedule(m, theta, 0u, true); /* its timing changed: shared anew */
+        amr_mission_schedule(m, theta, true); /* its timing changed: shared anew */
     } else if (constraints_key(m) != m->sched_key) {
-        amr_mission_schedule(m, theta, 0u, false);
+        amr_mission_schedule(m, theta, false);
     }
 }
 

@@ -31,13 +31,13 @@ bool amr_mission_off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const a
                              float keep);
 
 /* The reference's timing (mission_schedule.c): searched from the present
- * (m->t, heading theta) after extra_hold periods at rest, shared (TRAJ,
- * seq + 1) when publish or when it changed; checked each tracking period
+ * (m->t, heading theta), shared (TRAJ, seq + 1) when publish or when it
+ * changed (else the timing shared stands); checked each tracking period
  * (late by half a period: timed again and shared; the trajectories of the
  * robots of higher priority changed: timed again); whether this period
  * waits (counted); whether slot s is a robot it is timed around; where the
  * timing puts the reference after j periods. */
-void amr_mission_schedule(amr_mission_t *m, float theta, uint32_t extra_hold, bool publish);
+void amr_mission_schedule(amr_mission_t *m, float theta, bool publish);
 void amr_mission_schedule_check(amr_mission_t *m, float theta);
 bool amr_mission_schedule_waits(amr_mission_t *m);
 bool amr_mission_scheduled_around(amr_mission_t *m, const amr_peer_slot_t *s);

@@ -84,23 +84,58 @@ static bool safe(const sweep_t *s, uint32_t k)
     return true;
 }
 
-/* The goal, reached at period t, stays safe at every period after it: up
- * to the last sample of every peer, and beyond (where they all stand). */
-static bool goal_stays_safe(sweep_t *s, uint32_t t, uint32_t t_end)
+/* The last period >= 1 at which the goal is not safe, from the peers'
+ * positions up to t_end + 1 (after their last samples they all stand
+ * still): 0 when none; UINT32_MAX when it is not safe for ever. A robot
+ * that reaches the goal at period t may stay there when t exceeds it. One
+ * scan of t_end + 1 periods, however often the sweep reaches the goal. */
+static uint32_t goal_last_unsafe(sweep_t *s, uint32_t t_end)
 {
-    uint32_t to = t_end > t ? t_end : t;
-    for (uint32_t u = t > 0u ? t : 1u; u <= to + 1u; ++u) {
+    uint32_t last = 0u;
+    for (uint32_t u = 1u; u <= t_end + 1u; ++u) {
         peers_at(s, u);
         if (!safe(s, s->n_st - 1u)) {
-            return false;
+            last = u;
         }
     }
-    return true;
+    return last == t_end + 1u ? UINT32_MAX : last;
 }
 
 static bool bit(const uint32_t *row, uint32_t k)
 {
     return (row[k >> 5] >> (k & 31u)) & 1u;
+}
+
+/* The peers that can come within their distance of a station: those whose
+ * samples' bounding box, grown by the larger distance, meets the stations'
+ * (linear between samples, so the box holds the whole motion); into out,
+ * returns how many. The others never make a station unsafe. */
+static uint32_t near_peers(const float *st, uint32_t n_st, const amr_sched_peer_t *peers,
+                           uint32_t n_peers, amr_sched_peer_t *out)
+{
+    float x0 = st[0], x1 = st[0], y0 = st[1], y1 = st[1];
+    for (uint32_t k = 1; k < n_st; ++k) {
+        x0 = st[2u * k] < x0 ? st[2u * k] : x0;
+        x1 = st[2u * k] > x1 ? st[2u * k] : x1;
+        y0 = st[2u * k + 1u] < y0 ? st[2u * k + 1u] : y0;
+        y1 = st[2u * k + 1u] > y1 ? st[2u * k + 1u] : y1;
+    }
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < n_peers; ++i) {
+        const amr_sched_peer_t *p = &peers[i];
+        float g = p->keep > p->keep_end ? p->keep : p->keep_end;
+        float px0 = p->x[0], px1 = p->x[0], py0 = p->y[0], py1 = p->y[0];
+        for (uint32_t k = 1; k < p->n; ++k) {
+            px0 = p->x[k] < px0 ? p->x[k] : px0;
+            px1 = p->x[k] > px1 ? p->x[k] : px1;
+            py0 = p->y[k] < py0 ? p->y[k] : py0;
+            py1 = p->y[k] > py1 ? p->y[k] : py1;
+        }
+        if (!(px1 < x0 - g || px0 > x1 + g || py1 < y0 - g || py0 > y1 + g)) {
+            out[n++] = *p;
+        }
+    }
+    return n;
 }
 
 static bool peers_valid(const amr_sched_peer_t *peers, uint32_t n_peers, uint32_t *t_end)
@@ -192,20 +227,39 @@ amr_err_t amr_sched_plan(amr_sched_ws_t *ws, uint32_t n_st, uint32_t hold,
     if (!peers_valid(peers, n_peers, &t_end)) {
         return AMR_ERR_ARG;
     }
-    sweep_t s = {.st = ws->f, .n_st = n_st, .peers = peers, .n_peers = n_peers};
+    amr_sched_peer_t near[PEER_SLOTS];
+    sweep_t s = {.st = ws->f, .n_st = n_st, .peers = near};
+    s.n_peers = near_peers(ws->f, n_st, peers, n_peers, near);
+    (void)peers_valid(near, s.n_peers, &t_end); /* the horizon of those that matter */
+    if (s.n_peers == 0u) {
+        /* nobody near: the reference as it runs, after the hold (no rows) */
+        out->n_waits = hold > 0u ? 1u : 0u;
+        out->len[0] = (uint16_t)(hold < 65535u ? hold : 65535u);
+        out->arrival = out->len[0] + n_st - 1u;
+        return AMR_OK;
+    }
     uint32_t words = (n_st + 31u) / 32u, base = rows_base(n_st);
     if ((AMR_SCHED_WORK_WORDS - base) / words < 2u) {
         return AMR_ERR_CAPACITY;
     }
     uint32_t max_rows = (AMR_SCHED_WORK_WORDS - base) / words;
     max_rows = max_rows < MAX_ROWS ? max_rows : MAX_ROWS;
+    /* beyond the horizon nothing is searched: a peer's motion after it
+     * counts as where it stands then */
+    /* cppcheck-suppress knownConditionTrueFalse ; max_rows >= 2 (above), not 0 */
+    t_end = t_end < max_rows ? t_end : max_rows;
+    uint32_t goal_unsafe = goal_last_unsafe(&s, t_end);
+    if (goal_unsafe == UINT32_MAX) {
+        out->rows = 1u;
+        return AMR_ERR_NO_PATH; /* a peer stands on the goal for ever */
+    }
     uint32_t *rows = &ws->w[base];
     memset(rows, 0, words * sizeof *rows);
     rows[0] = 1u;
     uint32_t lo = 0u, hi = 0u, t = 0u;
     for (;;) {
         const uint32_t *cur = rows + (size_t)t * words;
-        if (bit(cur, n_st - 1u) && goal_stays_safe(&s, t, t_end)) {
+        if (bit(cur, n_st - 1u) && (t > 0u ? t : 1u) > goal_unsafe) {
             out->arrival = t;
             out->rows = t + 1u;
             return backtrack(rows, words, n_st, hold, out);

@@ -135,6 +135,8 @@ BAD = [
     ("inertia: 0.36", "inertia: .inf", ["'inertia'", "not a finite number"]),
     ("inertia: 0.36", "inertia: heavy", ["'inertia'", "'heavy'", "not a number"]),
     ("mass: 1.130", "mass: 1e39", ["'mass'", "'1e39'", "out of range"]),
+    ("axle_length: 0.25", "axle_length: 1e-44", ["'axle_length'", "'1e-44'", "too small"]),
+    ("mass: 1.130", "mass: 1e-300", ["'mass'", "'1e-300'", "too small"]),
     ("  speed: 0.4", "  speed: 0", ["'limits.speed'", "'0'", "(0, 10] m/s"]),
     ("  speed: 0.4", "  speed: 0.7", ["'limits.speed'", "'0.7'", "limits.wheel_speed '0.6'"]),
     ("  angular_speed: 4.8", "  angular_speed: 5",

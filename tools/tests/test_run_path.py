@@ -81,6 +81,17 @@ def test_a_colliding_path_is_refused(amr_sim, tmp_path):
     assert f in line and "waypoints[0]" in line and "clearance" in line
 
 
+@pytest.mark.parametrize("points, end", [([[0.75, 7.5], [1e30, 7.0]], "last"),
+                                         ([[-50.0, 7.5], [4.7, 3.0]], "first")])
+def test_an_end_off_the_map_is_named_as_the_files(amr_sim, tmp_path, points, end):
+    """The path's ends are its start and goal, but the line names the file and the point,
+    not --start or --goal, which were not given."""
+    f = write(tmp_path, "off.json", json.dumps({"waypoints": points}))
+    line = refused(amr_sim, "--map", MAP, "--path", f)
+    assert f in line and "'waypoints'" in line and f"its {end} point" in line and "outside the map" in line
+    assert "--goal" not in line and "--start" not in line
+
+
 def test_malformed_or_unfit_paths_are_refused_with_one_line(amr_sim, tmp_path, planned):
     plan, path = planned
     cases = {
