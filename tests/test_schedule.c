@@ -268,25 +268,23 @@ END_TEST
 
 START_TEST(far_peers_do_not_count_and_a_late_goal_crossing_is_waited_for)
 {
-    /* 100 stations; one peer crosses the goal around period 900, thirteen
+    /* 100 stations; one peer crosses the goal around period 250, thirteen
      * more stand 500 m away: the far ones change nothing (nor does a long
      * reference they would once have made untimeable), the crossing is
      * waited for with the robot short of the goal */
+    const uint32_t n_far = AMR_MAX_ROBOTS - 1u < 14u ? AMR_MAX_ROBOTS - 2u : 13u;
     float *st = line_stations(100, 0.0f);
     amr_sched_peer_t p[14];
-    p[0] = crossing(100, 0, 9.9f, -2.0f, 2.0f, 3, 880.0f, 20.0f, 0.3f);
-    for (uint32_t i = 1; i < 14; ++i) {
+    p[0] = crossing(100, 0, 9.9f, -2.0f, 2.0f, 3, 230.0f, 20.0f, 0.3f); /* within every horizon */
+    for (uint32_t i = 1; i <= n_far; ++i) {
         p[i] = crossing(100, i, 500.0f, 500.0f, 501.0f, 2, 0.0f, 2000.0f, 0.3f);
-    }
-    if (AMR_MAX_ROBOTS - 1u < 14u) {
-        return;
     }
     amr_sched_t one, all;
     ck_assert_int_eq(amr_sched_plan(&g_ws, 100, 0, p, 1, &one), AMR_OK);
-    ck_assert_int_eq(amr_sched_plan(&g_ws, 100, 0, p, 14, &all), AMR_OK);
+    ck_assert_int_eq(amr_sched_plan(&g_ws, 100, 0, p, 1u + n_far, &all), AMR_OK);
     ck_assert_uint_eq(one.arrival, all.arrival);
-    ck_assert_uint_gt(all.arrival, 900);
-    ck_assert(ref_check_sched(st, 100, p, 14, &all));
+    ck_assert_uint_gt(all.arrival, 250);
+    ck_assert(ref_check_sched(st, 100, p, 1u + n_far, &all));
     line_stations(460, 0.0f); /* 92 s of reference: more stations than rows once */
     amr_sched_peer_t far = crossing(460, 0, 500.0f, 500.0f, 501.0f, 2, 0.0f, 1.0f, 0.3f);
     ck_assert_int_eq(amr_sched_plan(&g_ws, 460, 0, &far, 1, &all), AMR_OK);
