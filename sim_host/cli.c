@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,8 +11,17 @@ bool cli_float(const char *opt, const char *s, float *out, char *msg, size_t len
     char *end = NULL;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || fabs(v) > 1e30) {
+    /* strtod skips leading white space; a value does not start with it */
+    if (isspace((unsigned char)s[0]) || end == s || *end != '\0' || !isfinite(v)) {
         snprintf(msg, len, "%s: '%s' is not a finite number", opt, s);
+        return false;
+    }
+    if (fabs(v) > 1e30) {
+        snprintf(msg, len, "%s: '%s' is out of range (magnitude at most 1e30)", opt, s);
+        return false;
+    }
+    if (errno == ERANGE) {
+        snprintf(msg, len, "%s: '%s' is too small a number (it underflows)", opt, s);
         return false;
     }
     *out = (float)v;

@@ -53,7 +53,7 @@ static const opt_def_t k_opts[] = {
     {"memory", required_argument, O_MEMORY, P | D | R | B},
     {"seeds", required_argument, O_SEEDS, D | B},
     {"scenario", required_argument, O_SCENARIO, R | B},
-    {"robot-model", required_argument, O_ROBOT_MODEL, R | B},
+    {"robot-model", required_argument, O_ROBOT_MODEL, P | R | B},
     {"robot", required_argument, O_ROBOT, R},
     {"max-time", required_argument, O_MAX_TIME, R},
     {"peer-timeout", required_argument, O_PEER_TIMEOUT, R},

@@ -15,6 +15,7 @@
 #include "options.h"
 #include "planners.h"
 #include "ranges.h"
+#include "robot_load.h"
 #include "stats.h"
 
 static const char k_plan_help_text[] =
@@ -60,6 +61,10 @@ static const char k_plan_help_text[] =
     "                    --tracking-margin 0.05 the waypoints are the path run\n"
     "                    drives (and 'run --path' takes this JSON). Adds\n"
     "                    tracking_margin, planning_clearance, trajectory_clearance\n"
+    "  --robot-model FILE  the robot run drives (robots/README.md; default the\n"
+    "                    paper's): its wheel base merges the bends with\n"
+    "                    --tracking-margin, its body weighs --cost energy, as in\n"
+    "                    run; echoed as \"robot_model\"\n"
     "  --cost SPEC       objective of the swarm planners and ga instead of the\n"
     "                    length, e.g. length=1,energy=30 (terms: length,\n"
     "                    clearance, smooth, energy, each at most once; weights\n"
@@ -134,7 +139,8 @@ static json_t *plan_json(const options_t *o, const host_result_t *r, bool histor
 
 /* --tracking-margin: the path as a mission plans it (amr_mission_plan_path),
  * into out like host_plan's answer; *plan_c and *traj_c its clearances. */
-static amr_err_t mission_plan(const options_t *o, host_result_t *out, float *plan_c, float *traj_c)
+static amr_err_t mission_plan(const options_t *o, const host_robot_t *robot, host_result_t *out,
+                              float *plan_c, float *traj_c)
 {
     static amr_plan_result_t res;
     memset(out, 0, sizeof *out);
@@ -144,6 +150,7 @@ static amr_err_t mission_plan(const options_t *o, host_result_t *out, float *pla
     }
     amr_mission_config_t cfg; /* the robot a run drives: its wheel base merges the bends */
     amr_mission_config_default(&cfg, o->req.map);
+    amr_mission_config_set_robot(&cfg, &robot->model);
     double t0 = now_ms();
     amr_err_t err = amr_mission_plan_path(&g_planner, &o->req, o->tracking_margin, cfg.robot.L,
                                           g_history, AMR_MAX_ITERATIONS, &res, plan_c, traj_c);
@@ -189,6 +196,16 @@ int cmd_plan(int argc, char **argv)
     if (rc >= 0) {
         return rc;
     }
+    static host_robot_t robot; /* --robot-model, else the paper's: the robot run drives */
+    char msg[MSG_LEN];
+    if (o.robot_model == NULL) {
+        host_robot_builtin(&robot);
+    } else if (host_robot_load(o.robot_model, &robot, msg, sizeof msg) != AMR_OK) {
+        return usage_error(msg);
+    }
+    if (o.have_cost) {
+        amr_objective_set_robot(&o.objective, &robot.model);
+    }
     amr_host_map_t hm;
     if (load_map(o.map, &hm) != EXIT_SUCCESS) {
         return EXIT_FAILURE;
@@ -201,9 +218,8 @@ int cmd_plan(int argc, char **argv)
         return margin_algo_error(o.algo);
     }
     amr_err_t err = o.have_tracking_margin
-                        ? mission_plan(&o, &res, &plan_c, &traj_c)
+                        ? mission_plan(&o, &robot, &res, &plan_c, &traj_c)
                         : host_plan(o.algo, &o.req, o.memory, g_history, AMR_MAX_ITERATIONS, &res);
-    char msg[MSG_LEN];
     if (err == AMR_ERR_CAPACITY) {
         host_plan_reason(o.algo, err, &res, &o.req, o.map, msg, sizeof msg);
         amr_host_map_free(&hm);
@@ -220,6 +236,7 @@ int cmd_plan(int argc, char **argv)
         jset(out, "planning_clearance", jreal((double)plan_c));
         jset(out, "trajectory_clearance", jreal((double)traj_c));
     }
+    jset(out, "robot_model", host_robot_json(&robot));
     if (json_print_stdout(out) != EXIT_SUCCESS) {
         amr_host_map_free(&hm);
         return EXIT_FAILURE; /* its line is out */

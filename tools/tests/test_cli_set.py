@@ -144,3 +144,12 @@ def test_the_json_says_what_was_set(amr_sim) -> None:
     r = sim(amr_sim, "run", *CASE_A, "--lcm-url", "none", "--set", "alpha=0.5")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["set"] == "alpha=0.5"
+
+
+@pytest.mark.parametrize("value, words", [("vmax=1e40", ["'1e40'", "out of range"]),
+                                          ("vmax= 0.1", ["' 0.1'", "not a finite number"]),
+                                          ("vmax=1e-400", ["'1e-400'", "underflows"])])
+def test_a_number_out_of_float_is_named_as_such(amr_sim, value, words) -> None:
+    r = sim(amr_sim, "plan", *CASE_A, "--set", value)
+    assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1
+    assert all(w in r.stderr for w in words), r.stderr

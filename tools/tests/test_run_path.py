@@ -125,3 +125,18 @@ def test_plan_margin_takes_only_a_mission_planner_and_a_range(amr_sim):
             [*CASE_A, *bad]
         p = sim(amr_sim, "plan", *args)
         assert p.returncode == 1 and what in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_plan_takes_the_robot_run_drives(amr_sim, tmp_path):
+    """plan --tracking-margin --robot-model plans with that robot's wheel base, as run does
+    with the same model: the same waypoints; the model is echoed."""
+    text = open(os.path.join(os.path.dirname(MAP), "..", "robots", "paper.yaml")).read()
+    wide = write(tmp_path, "wide.yaml", text.replace("axle_length: 0.25", "axle_length: 0.45")
+                 .replace("angular_speed: 4.8", "angular_speed: 2.6"))
+    p = sim(amr_sim, "plan", *CASE_A, "--tracking-margin", RUN_MARGIN, "--robot-model", wide)
+    assert p.returncode == 0, p.stderr
+    planned = json.loads(p.stdout)
+    assert planned["robot_model"]["file"] == wide
+    r = sim(amr_sim, "run", *CASE_A, "--lcm-url", "none", "--robot-model", wide)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["waypoints"] == planned["waypoints"]
