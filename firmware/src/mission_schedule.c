@@ -1,7 +1,8 @@
-/* The mission's timing around the robots with priority over it (issue 19;
- * amr/schedule.h, docs/fleet.md "Planning around the others"): which
- * shared trajectories it plans around, when it plans again, what it
- * shares, and the waits it keeps. Private to the mission. */
+/* The peers' shared trajectories as the mission reads them, and its timing
+ * around the robots with priority over it (issue 19; amr/schedule.h,
+ * docs/fleet.md "Planning around the others"): which shared trajectories
+ * it plans around, when it plans again, what it shares, and the waits it
+ * keeps. Private to the mission. */
 #include <math.h>
 #include <string.h>
 
@@ -15,12 +16,17 @@ bool amr_mission_peer_moving(int8_t s)
     return s == (int8_t)AMR_MISSION_PLAN || s == (int8_t)AMR_MISSION_TRACK;
 }
 
+/* Whether a peer could have sent trajectory t (amr_aside_traj_valid). */
+static bool traj_valid(const amr_mission_t *m, const hal_peer_traj_t *t)
+{
+    return amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
+                                m->cfg.peer_guard.v_max);
+}
+
 /* The trajectory the peer of slot s shared last, when it could have sent it. */
 static bool peer_traj(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
 {
-    return hal_peer_traj_get(m->hal, s->id, t) &&
-           amr_aside_traj_valid(t, m->cfg.plan.map, m->cfg.peer_guard.map_margin,
-                                m->cfg.peer_guard.v_max);
+    return hal_peer_traj_get(m->hal, s->id, t) && traj_valid(m, t);
 }
 
 bool amr_mission_peer_remaining(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t,
@@ -44,14 +50,21 @@ bool amr_mission_off_its_way(amr_mission_t *m, const amr_peer_slot_t *s, const a
            amr_aside_polyline_dist(xy, n, next->x, next->y) >= keep + t.max_deviation + AMR_ASIDE_MARGIN;
 }
 
-/* The shared trajectory of the peer of slot s, when it is one the robot
- * plans around: a moving peer, whose trajectory it could have sent, made
- * no later than the guard's clock slack from now, of higher priority or
- * making way for this robot. (A robot that makes way is timed around
- * nobody: amr_mission_schedule.) */
+/* The last trajectory of the peer of slot s, when the robot gives way to
+ * that peer: a moving peer of higher priority, or one making way for this
+ * robot. (A robot that makes way is timed around nobody:
+ * amr_mission_schedule.) */
+static bool gives_way(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
+{
+    return amr_mission_peer_moving(s->state) && hal_peer_traj_get(m->hal, s->id, t) &&
+           (s->id < m->cfg.robot_id || t->making_way_for == m->cfg.robot_id);
+}
+
+/* The same, when the robot plans around it: a trajectory it could have
+ * sent, made no later than the guard's clock slack from now. */
 static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj_t *t)
 {
-    if (!amr_mission_peer_moving(s->state) || !peer_traj(m, s, t)) {
+    if (!gives_way(m, s, t) || !traj_valid(m, t)) {
         return false;
     }
     uint64_t now = hal_time_us(m->hal);
@@ -59,18 +72,20 @@ static bool constraint(amr_mission_t *m, const amr_peer_slot_t *s, hal_peer_traj
     if (t->utime > now && (float)(t->utime - now) > slack_us) {
         return false; /* from the future: not believed */
     }
-    return s->id < m->cfg.robot_id || t->making_way_for == m->cfg.robot_id;
+    return true;
 }
 
 /* What the schedule depends on: the ids and sequence numbers of the
- * trajectories it plans around (FNV-1a over them). */
+ * trajectories of the peers it gives way to (FNV-1a over them; checked
+ * every period, so without the trajectories' own checks, which a change
+ * of sequence number brings on in the timing it starts). */
 static uint32_t constraints_key(amr_mission_t *m)
 {
     uint32_t key = 2166136261u;
     hal_peer_traj_t t;
     for (uint32_t i = 0; i < m->peers.n; ++i) {
         const amr_peer_slot_t *s = &m->peers.slot[i];
-        if (constraint(m, s, &t)) {
+        if (gives_way(m, s, &t)) {
             const uint32_t v[2] = {(uint32_t)s->id, (uint32_t)t.seq};
             for (uint32_t j = 0; j < 2u; ++j) {
                 key = (key ^ v[j]) * 16777619u;
@@ -163,15 +178,6 @@ static bool stations(amr_mission_t *m, amr_sched_ws_t *ws, uint32_t n, float ts)
     return true;
 }
 
-/* The untimed schedule: the reference as it runs, after the turn. */
-static void untimed(amr_sched_t *s, uint32_t n_st, uint32_t hold)
-{
-    memset(s, 0, sizeof *s);
-    s->n_waits = hold > 0u ? 1u : 0u;
-    s->len[0] = (uint16_t)hold;
-    s->arrival = hold + n_st - 1u;
-}
-
 /* Whether schedule a (made at tick ta) and b (made at tick tb >= ta)
  * put the robot at the same place at every tick from tb on. */
 static bool same_timing(const amr_sched_t *a, uint32_t ta, const amr_sched_t *b, uint32_t tb)
@@ -191,7 +197,7 @@ void amr_mission_schedule(amr_mission_t *m, float theta, bool publish)
     amr_sched_ws_t *ws = &m->planner.ws.sched;
     const float ts = hal_period_s(m->hal);
     uint32_t hold = align_periods(m, theta);
-    hold = hold < 65535u ? hold : 65535u;
+    hold = hold < 65535u ? hold : 65535u; /* a schedule's periods are 16-bit */
     uint32_t n_st = station_count(m, ts);
     amr_sched_t s;
     amr_err_t err = AMR_ERR_CAPACITY;
@@ -202,20 +208,17 @@ void amr_mission_schedule(amr_mission_t *m, float theta, bool publish)
     bool timing = m->cfg.schedule && m->aside != AMR_MISSION_ASIDE_GOING;
     if (timing) {
         m->schedules++;
-        uint32_t n_peers = 0;
-        if (m->peers.n > 0u && stations(m, ws, n_st, ts)) {
+        if (m->peers.n == 0u) {
+            amr_sched_untimed(&s, n_st, hold); /* nobody heard of: nothing to sample */
+            err = AMR_OK;
+        } else if (stations(m, ws, n_st, ts)) {
             amr_sched_peer_t peers[AMR_MAX_ROBOTS - 1];
-            n_peers = gather(m, ws, n_st, peers);
-            err = n_peers > 0u ? amr_sched_plan(ws, n_st, hold, peers, n_peers, &s) : AMR_OK;
-        }
-        if (m->peers.n == 0u || (err == AMR_OK && n_peers == 0u)) {
-            err = AMR_OK; /* nobody to time around: the reference as it runs */
-            untimed(&s, n_st, hold);
+            err = amr_sched_plan(ws, n_st, hold, peers, gather(m, ws, n_st, peers), &s);
         }
     }
     if (err != AMR_OK) {
         m->sched_failures += timing ? 1u : 0u;
-        untimed(&s, n_st, hold);
+        amr_sched_untimed(&s, n_st, hold);
     }
     uint8_t mode = err == AMR_OK ? AMR_MISSION_SCHED_TIMED : AMR_MISSION_SCHED_UNTIMED;
     bool changed = publish || mode != m->sched_mode ||

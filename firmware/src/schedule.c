@@ -232,10 +232,7 @@ amr_err_t amr_sched_plan(amr_sched_ws_t *ws, uint32_t n_st, uint32_t hold,
     s.n_peers = near_peers(ws->f, n_st, peers, n_peers, near);
     (void)peers_valid(near, s.n_peers, &t_end); /* the horizon of those that matter */
     if (s.n_peers == 0u) {
-        /* nobody near: the reference as it runs, after the hold (no rows) */
-        out->n_waits = hold > 0u ? 1u : 0u;
-        out->len[0] = (uint16_t)(hold < 65535u ? hold : 65535u);
-        out->arrival = out->len[0] + n_st - 1u;
+        amr_sched_untimed(out, n_st, hold); /* nobody near: no rows to sweep */
         return AMR_OK;
     }
     uint32_t words = (n_st + 31u) / 32u, base = rows_base(n_st);
@@ -278,6 +275,15 @@ amr_err_t amr_sched_plan(amr_sched_ws_t *ws, uint32_t n_st, uint32_t hold,
     }
     out->rows = max_rows;
     return AMR_ERR_NO_PATH;
+}
+
+void amr_sched_untimed(amr_sched_t *s, uint32_t n_st, uint32_t hold)
+{
+    memset(s, 0, sizeof *s);
+    uint16_t h = (uint16_t)(hold < 65535u ? hold : 65535u);
+    s->n_waits = (uint32_t)(h != 0u); /* one run of waits, or none */
+    s->len[0] = h;
+    s->arrival = (uint32_t)h + n_st - 1u;
 }
 
 uint32_t amr_sched_station(const amr_sched_t *s, uint32_t t)

@@ -79,6 +79,11 @@ float *amr_sched_peer_samples(amr_sched_ws_t *ws, uint32_t n_st, uint32_t i);
 amr_err_t amr_sched_plan(amr_sched_ws_t *ws, uint32_t n_st, uint32_t hold,
                          const amr_sched_peer_t *peers, uint32_t n_peers, amr_sched_t *out);
 
+/* The schedule that waits the first `hold` periods at station 0 and then
+ * advances every period to the last of n_st >= 1 stations: the reference
+ * as it runs, after the turn in place. */
+void amr_sched_untimed(amr_sched_t *s, uint32_t n_st, uint32_t hold);
+
 /* The station a schedule is at after t periods (the goal's from arrival on). */
 uint32_t amr_sched_station(const amr_sched_t *s, uint32_t t);
 
