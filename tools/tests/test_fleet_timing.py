@@ -21,6 +21,7 @@ import pytest
 
 from amrtools import amrlog
 from test_fleet import SCN
+from test_fleet_tools import read_log
 
 TS = 0.2
 KEEP = 0.30 + 0.18  # peer_separation + peer_margin at the default clearance (docs/fleet.md)
@@ -37,20 +38,15 @@ def run(amr_sim: str, scenario: str, log: str, *extra: str) -> dict:
 
 def read(log: str) -> tuple[dict[int, list], dict[int, list[tuple[float, int]]]]:
     """robot -> its TRAJs in order; robot -> [(time s, mission state)] from its STATEs."""
-    import lcm
-    msgs = amrlog.import_msgs()
     trajs: dict[int, list] = {}
     states: dict[int, list[tuple[float, int]]] = {}
-    for ev in lcm.EventLog(log, "r"):
-        prefix, _, topic = ev.channel.partition("/")
-        if not prefix.startswith("AMR"):
-            continue
+    for channel, msgs in read_log(log).items():
+        prefix, _, topic = channel.partition("/")
         rid = int(prefix[3:])
         if topic == "TRAJ":
-            trajs.setdefault(rid, []).append(msgs.traj_t.decode(ev.data))
-        elif topic == "STATE":
-            s = msgs.state_t.decode(ev.data)
-            states.setdefault(rid, []).append((s.utime * 1e-6, s.mission_state))
+            trajs[rid] = msgs
+        else:
+            states[rid] = [(s.utime * 1e-6, s.mission_state) for s in msgs]
     return trajs, states
 
 
