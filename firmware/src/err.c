@@ -3,6 +3,7 @@
 const char *amr_err_str(amr_err_t err)
 {
     switch (err) {
+    case AMR_MORE: return "more work to do";
     case AMR_OK: return "ok";
     case AMR_ERR_ARG: return "bad argument";
     case AMR_ERR_CAPACITY: return "exceeds capacity";

@@ -7,13 +7,11 @@
 #include "amr/mathf.h"
 #include "amr/objective.h"
 #include "amr/refine.h"
+#include "planner_stages.h"
 
 #define PAPER_WAYPOINTS 6u
 #define DEFAULT_PARTICLES ((uint16_t)AMR_DEFAULT_PARTICLES)
 #define DEFAULT_ITERATIONS 100u
-/* The corridor stage's band: grid points within c + CORRIDOR_BAND_CELLS
- * cells of the seed (docs/equations.md, "The default planner"). */
-#define CORRIDOR_BAND_CELLS 3.0f
 /* At most this many corridor rounds, each around the last one's path, while
  * a round shortens the path by more than CORRIDOR_GAIN of its length. */
 #define CORRIDOR_ROUNDS 5u
@@ -37,16 +35,6 @@ amr_err_t amr_planner_attach(amr_planner_t *pl, const amr_planner_ext_t *ext)
     return AMR_OK;
 }
 
-/* Path memory of this plan: the host's when attached, else built-in. */
-typedef struct {
-    float *best, *cand; /* swapped as candidates win */
-    float *steps;
-    uint32_t cap;
-    uint32_t n_best;
-    uint32_t n_cand;    /* a second seed kept in cand (0: none) */
-    float cost_best;
-} paths_t;
-
 static void paths_init(amr_planner_t *pl, paths_t *p)
 {
     if (pl->ext.path_cap > 0) {
@@ -63,40 +51,6 @@ static void paths_init(amr_planner_t *pl, paths_t *p)
     p->n_best = 0;
     p->n_cand = 0;
     p->cost_best = 0.0f;
-}
-
-static float path_cost(const amr_problem_t *prob, const float *xy, uint32_t n)
-{
-    return prob->objective != NULL ? amr_objective_polyline_cost(prob->objective, prob, xy, n)
-                                   : amr_polyline_length(xy, n);
-}
-
-/* The candidate (n points in p->cand) replaces the best when it is free
- * and better; returns true then (the old best is then in cand, n_cand
- * points; otherwise cand keeps the candidate, n_cand = n when it is
- * free, else 0). */
-static bool offer(const amr_problem_t *prob, paths_t *p, uint32_t n, uint32_t *checks)
-{
-    p->n_cand = 0;
-    if (n < 2) {
-        return false;
-    }
-    *checks += n;
-    if (!amr_polyline_free(prob->map, p->cand, n, prob->clearance)) {
-        return false;
-    }
-    float cost = path_cost(prob, p->cand, n);
-    if (p->n_best >= 2 && !(cost < p->cost_best)) {
-        p->n_cand = n;
-        return false;
-    }
-    float *t = p->best;
-    p->best = p->cand;
-    p->cand = t;
-    p->n_cand = p->n_best;
-    p->n_best = n;
-    p->cost_best = cost;
-    return true;
 }
 
 /* The request's own limits (AMR_ERR_ARG), then the checks every planner
@@ -180,11 +134,10 @@ static void resample(const float *poly, uint32_t n, uint16_t k, float *wp)
     }
 }
 
-/* Runs the request's optimizer (a swarm, or the GA baseline), writes its
- * best path into xy and its bookkeeping into out. */
-static amr_err_t run_optimizer(amr_planner_t *pl, const amr_problem_t *prob,
-                               const amr_swarm_params_t *par, float *history,
-                               uint32_t history_cap, float *xy, amr_plan_result_t *out)
+/* The request's optimizer (a swarm, or the GA baseline): its initial
+ * population (one step). */
+static amr_err_t opt_init(amr_planner_t *pl, const amr_problem_t *prob,
+                          const amr_swarm_params_t *par, float *history, uint32_t history_cap)
 {
     if (par->algo == AMR_ALGO_GA) {
         amr_ga_params_t gp;
@@ -194,10 +147,22 @@ static amr_err_t run_optimizer(amr_planner_t *pl, const amr_problem_t *prob,
         gp.seed = par->seed;
         gp.init_path = par->init_path;
         gp.init_spread = par->init_spread;
-        amr_err_t err = amr_ga_run(&pl->ws.ga, prob, &gp, history, history_cap);
-        if (err != AMR_OK) {
-            return err;
-        }
+        return amr_ga_init(&pl->ws.ga, prob, &gp, history, history_cap);
+    }
+    return amr_swarm_init(&pl->ws.swarm, prob, par, history, history_cap);
+}
+
+/* One iteration of the optimizer; true while iterations remain. */
+static bool opt_step(amr_planner_t *pl, amr_algo_t algo)
+{
+    return algo == AMR_ALGO_GA ? amr_ga_step(&pl->ws.ga) : amr_swarm_step(&pl->ws.swarm);
+}
+
+/* The optimizer's best path into xy and its bookkeeping into out. */
+static void opt_finish(amr_planner_t *pl, const amr_problem_t *prob, amr_algo_t algo, float *xy,
+                       amr_plan_result_t *out)
+{
+    if (algo == AMR_ALGO_GA) {
         const amr_ga_t *g = &pl->ws.ga;
         set_path(xy, prob, g->best, prob->waypoints);
         out->best_cost = g->best_cost;
@@ -205,10 +170,6 @@ static amr_err_t run_optimizer(amr_planner_t *pl, const amr_problem_t *prob,
         out->iterations = g->iter;
         out->evaluations = g->evaluations;
     } else {
-        amr_err_t err = amr_swarm_run(&pl->ws.swarm, prob, par, history, history_cap);
-        if (err != AMR_OK) {
-            return err;
-        }
         const amr_swarm_t *s = &pl->ws.swarm;
         set_path(xy, prob, s->gbest, prob->waypoints);
         out->best_cost = s->gcost;
@@ -217,174 +178,6 @@ static amr_err_t run_optimizer(amr_planner_t *pl, const amr_problem_t *prob,
         out->evaluations = s->evaluations;
     }
     out->waypoints = prob->waypoints;
-    return AMR_OK;
-}
-
-static amr_err_t capacity(amr_plan_result_t *out, const paths_t *p, uint32_t limit,
-                          uint32_t need)
-{
-    out->cap_kind = limit == p->cap ? AMR_CAP_PATH_POINTS : AMR_CAP_MAP_CELLS;
-    out->cap_limit = limit;
-    out->cap_need = need;
-    return AMR_ERR_CAPACITY;
-}
-
-/* Lazy Theta* (lazy) or A* over the grid workspace, its node and edge
- * tests from the bit planes; where the planes and the segment check
- * disagree by rounding (AMR_ERR_STATE), again with exact checks only. */
-static amr_err_t grid_search(amr_grid_ws_t *grid, const amr_problem_t *prob, bool lazy,
-                             paths_t *p, uint32_t *n, amr_plan_result_t *out)
-{
-    amr_err_t err = AMR_ERR_STATE;
-    for (int planes = 1; planes >= 0 && err == AMR_ERR_STATE; --planes) {
-        uint32_t work = 0;
-        grid->use_planes = planes == 1;
-        grid->keep_planes = !lazy; /* A* runs second: the map is the same */
-        err = lazy ? amr_lazy_theta_plan(grid, prob, p->cand, p->cap, n, &work)
-                   : amr_astar_plan(grid, prob, false, true, p->cand, p->cap, n, &work);
-        out->search_checks += work;
-    }
-    grid->use_planes = false;
-    grid->keep_planes = false;
-    return err;
-}
-
-/* Stage 2 with host memory for the map: Lazy Theta* over every cell, its
- * path string-pulled, then grid A*'s pulled path as the second seed. */
-static amr_err_t seed_grid(amr_grid_ws_t *grid, const amr_problem_t *prob, paths_t *p,
-                           amr_plan_result_t *out)
-{
-    uint32_t checks = 0, n = 0;
-    amr_err_t err = grid_search(grid, prob, true, p, &n, out);
-    if (err == AMR_ERR_NO_PATH) {
-        out->proof = AMR_PROOF_NOT_CONNECTED; /* Theta* exhausted the component */
-        return err;
-    }
-    if (err == AMR_ERR_CAPACITY) {
-        return capacity(out, p, grid->cap_limit, grid->cap_need);
-    }
-    if (err != AMR_OK) {
-        return err;
-    }
-    out->seed_kind = AMR_SEED_GRID;
-    if (!offer(prob, p, amr_path_shortcut(prob, p->cand, n), &checks)) {
-        return AMR_ERR_STATE; /* never expected: every edge was checked */
-    }
-    out->seed_length = p->cost_best;
-    /* The grid A* path as a second seed for the corridor: its homotopy
-     * class is the octile optimum's, which Theta* sometimes leaves. */
-    err = grid_search(grid, prob, false, p, &n, out);
-    if (err == AMR_OK) {
-        offer(prob, p, amr_path_pull(prob, p->cand, n), &checks);
-    }
-    return AMR_OK;
-}
-
-/* Stage 2 in built-in memory: the coarse lattice, and again shifted by
- * half a block (the shorter after string pulling); then the flood, which
- * is complete, as a second seed and as the proof when the lattice lost
- * the path. */
-static amr_err_t seed_builtin(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
-                              amr_plan_result_t *out, float *spread)
-{
-    const amr_map_t *m = prob->map;
-    uint32_t checks = 0;
-    uint16_t f = amr_search_block_side(m);
-    *spread = (float)f * m->resolution;
-    for (uint16_t shift = 0; shift < f; shift = (uint16_t)(shift + (f + 1) / 2)) {
-        uint32_t k = 0;
-        amr_err_t err = amr_search_plan_shifted(&pl->ws.search, prob, shift, p->cand, p->cap, &k);
-        out->search_checks += pl->ws.search.evaluations;
-        if (err == AMR_OK) {
-            offer(prob, p, amr_path_shortcut(prob, p->cand, k), &checks);
-        } else if (err != AMR_ERR_NO_PATH && err != AMR_ERR_CAPACITY) {
-            return err;
-        }
-        if (f < 2) {
-            break;
-        }
-    }
-    const bool lattice = p->n_best > 0;
-    if (lattice) {
-        out->seed_kind = AMR_SEED_LATTICE;
-    }
-    uint32_t n = 0;
-    amr_err_t err = amr_flood_plan(&pl->ws.flood, prob, p->cand, p->cap, &n);
-    out->search_checks += pl->ws.flood.checks;
-    if (err == AMR_OK) {
-        if (offer(prob, p, amr_path_shortcut(prob, p->cand, n), &checks) && !lattice) {
-            out->seed_kind = AMR_SEED_FLOOD;
-            *spread = m->resolution;
-        }
-    } else if (!lattice) {
-        if (err == AMR_ERR_NO_PATH) {
-            out->proof = AMR_PROOF_NOT_CONNECTED; /* the flood exhausted the component */
-            return err;
-        }
-        if (err == AMR_ERR_CAPACITY) {
-            return capacity(out, p, pl->ws.flood.cap_limit, pl->ws.flood.cap_need);
-        }
-        return err;
-    } else {
-        p->n_cand = 0; /* the lattice's path is the only seed */
-    }
-    if (p->n_best < 2) {
-        return AMR_ERR_STATE; /* never expected: a search's path is free */
-    }
-    out->seed_length = amr_polyline_length(p->best, p->n_best);
-    return AMR_OK;
-}
-
-/* Stage 2: seeds from complete searches: the best in p->best, a second
- * one (when there is one) in p->cand (p->n_cand points). AMR_ERR_NO_PATH
- * only with a proof (out->proof). *spread: the seed's lattice spacing. */
-static amr_err_t seed(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
-                      amr_plan_result_t *out, float *spread)
-{
-    const amr_map_t *m = prob->map;
-    *spread = m->resolution;
-    amr_grid_ws_t *grid = pl->ext.grid;
-    if (grid != NULL && (uint32_t)m->width * m->height <= grid->max_cells) {
-        return seed_grid(grid, prob, p, out);
-    }
-    return seed_builtin(pl, prob, p, out, spread);
-}
-
-/* Stage 3: the shortest path through the corridor around the seeds (the
- * best path and the second seed in cand, if any). Returns true when it gave
- * a better path. Where the nodes do not fit, it tries fewer arc pieces,
- * then a narrower band. */
-static bool corridor(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p, uint32_t *checks)
-{
-    amr_visgraph_ws_t *vg = pl->ext.corridor;
-    if (vg == NULL) {
-        vg = &pl->vgws;
-        amr_visgraph_ws_attach(vg, AMR_CORRIDOR_MAX_NODES, pl->ws.vg.x, pl->ws.vg.y, pl->ws.vg.nx,
-                               pl->ws.vg.ny, pl->ws.vg.h, pl->ws.vg.g, pl->ws.vg.parent,
-                               pl->ws.vg.heap, pl->ws.vg.pos, pl->ws.vg.kind);
-    }
-    const float res = prob->map->resolution;
-    const float band = prob->clearance + CORRIDOR_BAND_CELLS * res;
-    const struct {
-        uint16_t pieces;
-        float band;
-    } tries[] = {{AMR_VISGRAPH_ARC_PIECES, band}, {4u, band}, {4u, 0.5f * band}};
-    amr_polyline_t seeds[2] = {{p->best, p->n_best}, {p->cand, p->n_cand}};
-    const uint32_t n_seeds = p->n_cand >= 2 ? 2u : 1u;
-    for (unsigned t = 0; t < sizeof tries / sizeof tries[0]; ++t) {
-        uint32_t n = 0, work = 0;
-        /* the output may overwrite the second seed: it is read first */
-        amr_err_t err = amr_visgraph_plan_corridor(vg, prob, tries[t].pieces, seeds, n_seeds,
-                                                   tries[t].band, p->cand, p->cap, &n, &work);
-        *checks += work;
-        if (err == AMR_OK) {
-            return offer(prob, p, n, checks);
-        }
-        if (err != AMR_ERR_CAPACITY || vg->cap_need <= 2u || n > p->cap) {
-            return false; /* no path in the corridor, or a path too long */
-        }
-    }
-    return false;
 }
 
 /* The planner's copy of a checked request's problem; the length-only
@@ -413,20 +206,6 @@ static amr_err_t report(const amr_problem_t *prob, const float *xy, uint32_t n,
     return out->success ? AMR_OK : AMR_ERR_NO_PATH;
 }
 
-/* Paper mode: the optimizer alone on K waypoints (default 6). */
-static amr_err_t plan_paper(amr_planner_t *pl, const amr_plan_request_t *req,
-                            const amr_swarm_params_t *par, float *history, uint32_t history_cap,
-                            paths_t *p, amr_plan_result_t *out)
-{
-    amr_problem_t *prob = &pl->prob;
-    prob->waypoints = req->waypoints ? req->waypoints : PAPER_WAYPOINTS;
-    amr_err_t err = run_optimizer(pl, prob, par, history, history_cap, p->best, out);
-    if (err != AMR_OK) {
-        return err;
-    }
-    return report(prob, p->best, prob->waypoints + 2u, out);
-}
-
 /* Stage 1: the straight line, offered as the first candidate. */
 static bool straight_line(const amr_problem_t *prob, paths_t *p, uint32_t *checks)
 {
@@ -434,69 +213,7 @@ static bool straight_line(const amr_problem_t *prob, paths_t *p, uint32_t *check
     p->cand[1] = prob->start[1];
     p->cand[2] = prob->goal[0];
     p->cand[3] = prob->goal[1];
-    return offer(prob, p, 2, checks);
-}
-
-/* Stage 3: the corridor, again around each better path while that gains
- * more than CORRIDOR_GAIN of the length (out->corridor: it gained). */
-static void corridor_rounds(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
-                            amr_plan_result_t *out, uint32_t *checks)
-{
-    for (unsigned it = 0; it < CORRIDOR_ROUNDS; ++it) {
-        float before = p->cost_best;
-        if (!corridor(pl, prob, p, checks)) {
-            break;
-        }
-        out->corridor = true;
-        p->n_cand = 0;
-        if (!(p->cost_best < before * (1.0f - CORRIDOR_GAIN))) {
-            break;
-        }
-    }
-}
-
-/* Stage 4: the swarm, where it can add something (a --cost objective, a
- * path the corridor stage could not straighten, or polish), started from
- * the best path; *ran says whether it did. Its encoding holds
- * AMR_MAX_WAYPOINTS / 2 corners: a path with more (the polygons the
- * corridor stage wraps round clearance arcs) starts it from the path with
- * each arc's run of vertices merged into one. */
-static amr_err_t swarm_stage(amr_planner_t *pl, const amr_plan_request_t *req,
-                             amr_swarm_params_t *par, float spread, float *history,
-                             uint32_t history_cap, paths_t *p, amr_plan_result_t *out,
-                             uint32_t *checks, bool *ran)
-{
-    amr_problem_t *prob = &pl->prob;
-    bool swarm = prob->objective != NULL || !out->corridor || req->polish;
-    const float *from = p->best;
-    uint32_t n_from = p->n_best;
-    if (swarm && req->waypoints == 0 && n_from - 2u > AMR_MAX_WAYPOINTS / 2u) {
-        memcpy(p->cand, p->best, sizeof(float) * 2u * n_from);
-        n_from = amr_path_merge_bends(prob, p->cand, n_from,
-                                      prob->clearance + 0.5f * req->map->resolution);
-        from = p->cand;
-    }
-    *ran = swarm && (req->waypoints != 0 || n_from - 2u <= AMR_MAX_WAYPOINTS / 2u);
-    if (!*ran) {
-        return AMR_OK;
-    }
-    float wp[2 * AMR_MAX_WAYPOINTS];
-    uint16_t k = req->waypoints;
-    if (k == 0) {
-        k = densify(from, n_from, wp);
-    } else {
-        resample(from, n_from, k, wp);
-    }
-    prob->waypoints = k;
-    par->init_path = wp;
-    par->init_spread = spread;
-    amr_err_t err = run_optimizer(pl, prob, par, history, history_cap, p->cand, out);
-    par->init_path = NULL; /* wp ends here */
-    if (err != AMR_OK) {
-        return err;
-    }
-    offer(prob, p, k + 2u, checks);
-    return AMR_OK;
+    return amr_plan_offer(prob, p, 2, checks);
 }
 
 /* Stage 5: local refinement of the best (it keeps feasibility; kept when it
@@ -506,75 +223,322 @@ static void refine_stage(const amr_problem_t *prob, paths_t *p, float spread, ui
     memcpy(p->cand, p->best, sizeof(float) * 2u * p->n_best);
     uint32_t n = amr_path_refine(prob, p->cand, p->n_best, p->steps, 0.5f * spread, 1e-4f, 200,
                                  checks);
-    offer(prob, p, n, checks);
+    amr_plan_offer(prob, p, n, checks);
+}
+
+/* --- the plan in steps (amr_plan_begin, amr_plan_step) ----------------- */
+
+enum {
+    ST_IDLE = 0, /* no plan in progress */
+    ST_LINE,     /* 1: the straight line */
+    ST_GRID,     /* 2: the full-resolution seeds (host memory) */
+    ST_LATTICE,  /* 2: a lattice search at job.shift */
+    ST_FLOOD,    /* 2: the flood */
+    ST_CORRIDOR, /* 3: a corridor round */
+    ST_OPT_INIT, /* 4, and paper mode: the optimizer's initial population */
+    ST_OPT_ITER, /* an iteration of it */
+    ST_FINISH    /* 5: the refinement, and the answer */
+};
+
+/* The optimizer's parameters for req: the mode's named parameters unless
+ * given. */
+static void make_params(const amr_plan_request_t *req, amr_swarm_params_t *par)
+{
+    amr_swarm_params_default(par, req->algo);
+    par->seed = req->seed;
+    par->particles = req->particles ? req->particles : DEFAULT_PARTICLES;
+    par->iterations = req->iterations ? req->iterations : (uint16_t)DEFAULT_ITERATIONS;
+    amr_tuning_t tuning;
+    if (req->tuning == NULL) {
+        amr_tuning_default(&tuning, req->paper);
+    }
+    amr_swarm_params_tune(par, req->tuning != NULL ? req->tuning : &tuning);
+}
+
+static amr_err_t answer(amr_plan_job_t *j, amr_err_t err)
+{
+    j->err = err;
+    j->stage = ST_IDLE;
+    return err;
+}
+
+/* Whether the last step refines (5; a corridor path at c = 0 bends only
+ * at obstacle corners and is the shortest through them: nothing to refine). */
+static bool refines(const amr_planner_t *pl)
+{
+    const amr_plan_job_t *j = &pl->job;
+    const bool exact = j->out->corridor && !j->swarm && pl->prob.clearance <= AMR_COLLIDE_TOL;
+    return !j->line && !exact && j->p.n_best > 2;
+}
+
+/* The weight in work units of the step the plan takes next. */
+static uint32_t step_units(const amr_planner_t *pl)
+{
+    const amr_plan_job_t *j = &pl->job;
+    switch (j->stage) {
+    case ST_LINE:
+        return 1u;
+    case ST_OPT_INIT:
+    case ST_OPT_ITER:
+        return j->req.particles ? j->req.particles : DEFAULT_PARTICLES;
+    case ST_FINISH:
+        return refines(pl) ? AMR_PLAN_STAGE_UNITS : 1u;
+    default:
+        return AMR_PLAN_STAGE_UNITS;
+    }
+}
+
+/* After the line or stage 3: the optimizer (4), or the end. */
+static void to_optimizer(amr_plan_job_t *j)
+{
+    j->out->best_cost = j->p.cost_best;
+    j->stage = j->line ? ST_FINISH : ST_OPT_INIT;
+}
+
+static void step_line(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    const amr_map_t *m = j->req.map;
+    j->line = straight_line(&pl->prob, &j->p, &j->checks);
+    if (j->line) {
+        j->out->seed_kind = AMR_SEED_LINE;
+        j->out->seed_length = j->p.cost_best;
+        to_optimizer(j);
+    } else if (amr_plan_seed_on_grid(pl, m)) {
+        j->stage = ST_GRID;
+    } else {
+        uint16_t f = amr_search_block_side(m);
+        j->spread = (float)f * m->resolution;
+        j->shift = 0;
+        j->stage = f > 0 ? ST_LATTICE : ST_FLOOD;
+    }
+}
+
+/* Stage 2's steps: the grid's seeds, a lattice search, the flood. */
+static void step_seed(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    amr_err_t err;
+    if (j->stage == ST_GRID) {
+        err = amr_plan_seed_grid(pl->ext.grid, &pl->prob, &j->p, j->out);
+    } else if (j->stage == ST_LATTICE) {
+        uint16_t next = 0;
+        err = amr_plan_seed_lattice(pl, &pl->prob, &j->p, j->out, j->shift, &next);
+        j->shift = next;
+        if (err == AMR_OK && next < amr_search_block_side(j->req.map)) {
+            return; /* the shifted lattice next */
+        }
+    } else {
+        err = amr_plan_seed_flood(pl, &pl->prob, &j->p, j->out, &j->spread);
+    }
+    if (err != AMR_OK) {
+        answer(j, err);
+        return;
+    }
+    j->stage = j->stage == ST_LATTICE ? ST_FLOOD : ST_CORRIDOR;
+    j->rounds = 0;
+}
+
+/* Stage 3, one round: the corridor again around each better path while
+ * that gains more than CORRIDOR_GAIN of the length (out->corridor: it
+ * gained), CORRIDOR_ROUNDS at most. */
+static void step_corridor(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    float before = j->p.cost_best;
+    bool again = amr_plan_corridor(pl, &pl->prob, &j->p, &j->checks);
+    if (again) {
+        j->out->corridor = true;
+        j->p.n_cand = 0;
+        again = j->p.cost_best < before * (1.0f - CORRIDOR_GAIN);
+    }
+    j->rounds++;
+    if (!again || j->rounds >= CORRIDOR_ROUNDS) {
+        to_optimizer(j);
+    }
+}
+
+/* Stage 4's start: the swarm, where it can add something (a --cost
+ * objective, a path the corridor stage could not straighten, or polish),
+ * started from the best path (job.swarm: it runs). Its encoding holds
+ * AMR_MAX_WAYPOINTS / 2 corners: a path with more (the polygons the
+ * corridor stage wraps round clearance arcs) starts it from the path with
+ * each arc's run of vertices merged into one. Paper mode: the optimizer
+ * alone on K waypoints (default 6), initialised uniformly. */
+static void step_opt_init(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    const amr_plan_request_t *req = &j->req;
+    amr_problem_t *prob = &pl->prob;
+    paths_t *p = &j->p;
+    amr_swarm_params_t par;
+    make_params(req, &par);
+    float wp[2 * AMR_MAX_WAYPOINTS];
+    if (req->paper) {
+        prob->waypoints = req->waypoints ? req->waypoints : PAPER_WAYPOINTS;
+    } else {
+        bool swarm = prob->objective != NULL || !j->out->corridor || req->polish;
+        const float *from = p->best;
+        uint32_t n_from = p->n_best;
+        if (swarm && req->waypoints == 0 && n_from - 2u > AMR_MAX_WAYPOINTS / 2u) {
+            memcpy(p->cand, p->best, sizeof(float) * 2u * n_from);
+            n_from = amr_path_merge_bends(prob, p->cand, n_from,
+                                          prob->clearance + 0.5f * req->map->resolution);
+            from = p->cand;
+        }
+        j->swarm = swarm && (req->waypoints != 0 || n_from - 2u <= AMR_MAX_WAYPOINTS / 2u);
+        if (!j->swarm) {
+            j->stage = ST_FINISH;
+            return;
+        }
+        uint16_t k = req->waypoints;
+        if (k == 0) {
+            k = densify(from, n_from, wp);
+        } else {
+            resample(from, n_from, k, wp);
+        }
+        prob->waypoints = k;
+        par.init_path = wp; /* read by the initialisation only */
+        par.init_spread = j->spread;
+    }
+    amr_err_t err = opt_init(pl, prob, &par, j->history, j->history_cap);
+    if (err != AMR_OK) {
+        answer(j, err);
+        return;
+    }
+    j->stage = ST_OPT_ITER;
+}
+
+/* An iteration of the optimizer; after the last, its path (paper mode: the
+ * answer; else a candidate). */
+static void step_opt_iter(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    amr_problem_t *prob = &pl->prob;
+    if (opt_step(pl, j->req.algo)) {
+        return;
+    }
+    if (j->req.paper) {
+        opt_finish(pl, prob, j->req.algo, j->p.best, j->out);
+        answer(j, report(prob, j->p.best, prob->waypoints + 2u, j->out));
+        return;
+    }
+    opt_finish(pl, prob, j->req.algo, j->p.cand, j->out);
+    amr_plan_offer(prob, &j->p, prob->waypoints + 2u, &j->checks);
+    j->stage = ST_FINISH;
+}
+
+/* Stage 5 and the answer, checked with the exact collision checker. */
+static void step_finish(amr_planner_t *pl)
+{
+    amr_plan_job_t *j = &pl->job;
+    for (uint32_t i = 0; !j->swarm && i < j->history_cap; ++i) {
+        j->history[i] = j->p.cost_best; /* no swarm: the best cost throughout */
+    }
+    if (refines(pl)) {
+        refine_stage(&pl->prob, &j->p, j->spread, &j->checks);
+    }
+    j->out->evaluations += j->checks;
+    if (!j->swarm) {
+        j->out->best_cost = j->p.cost_best;
+    }
+    answer(j, report(&pl->prob, j->p.best, j->p.n_best, j->out));
+}
+
+static void take_step(amr_planner_t *pl)
+{
+    switch (pl->job.stage) {
+    case ST_LINE:
+        step_line(pl);
+        break;
+    case ST_GRID:
+    case ST_LATTICE:
+    case ST_FLOOD:
+        step_seed(pl);
+        break;
+    case ST_CORRIDOR:
+        step_corridor(pl);
+        break;
+    case ST_OPT_INIT:
+        step_opt_init(pl);
+        break;
+    case ST_OPT_ITER:
+        step_opt_iter(pl);
+        break;
+    default:
+        step_finish(pl);
+        break;
+    }
+}
+
+amr_err_t amr_plan_begin(amr_planner_t *pl, const amr_plan_request_t *req, float *history,
+                         uint32_t history_cap, amr_plan_result_t *out)
+{
+    if (pl == NULL || req == NULL || req->map == NULL || out == NULL) {
+        return AMR_ERR_ARG;
+    }
+    amr_plan_job_t *j = &pl->job;
+    memset(j, 0, sizeof *j); /* abandons a plan in progress */
+    memset(out, 0, sizeof *out);
+    paths_init(pl, &j->p);
+    out->path = j->p.best;
+    amr_err_t err = check_request(req, &out->proof);
+    if (err != AMR_OK) {
+        return err;
+    }
+    j->req = *req;
+    j->out = out;
+    j->history = history;
+    j->history_cap = history_cap;
+    j->spread = req->map->resolution;
+    set_problem(&pl->prob, &j->req);
+    j->stage = req->paper ? ST_OPT_INIT : ST_LINE;
+    return AMR_MORE;
+}
+
+amr_err_t amr_plan_step(amr_planner_t *pl, uint32_t budget, uint32_t *used)
+{
+    uint32_t u = 0;
+    if (used != NULL) {
+        *used = 0;
+    }
+    if (pl == NULL) {
+        return AMR_ERR_ARG;
+    }
+    amr_plan_job_t *j = &pl->job;
+    if (j->stage == ST_IDLE) {
+        return AMR_ERR_STATE;
+    }
+    do {
+        uint32_t w = step_units(pl);
+        u += w;
+        j->units += w;
+        j->steps++;
+        take_step(pl);
+    } while (j->stage != ST_IDLE && u <= budget && step_units(pl) <= budget - u);
+    if (used != NULL) {
+        *used = u;
+    }
+    return j->stage == ST_IDLE ? j->err : AMR_MORE;
+}
+
+bool amr_plan_pending(const amr_planner_t *pl) { return pl != NULL && pl->job.stage != ST_IDLE; }
+
+void amr_plan_cancel(amr_planner_t *pl)
+{
+    if (pl != NULL) {
+        pl->job.stage = ST_IDLE;
+    }
 }
 
 amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *history,
                    uint32_t history_cap, amr_plan_result_t *out)
 {
-    if (pl == NULL || req == NULL || req->map == NULL || out == NULL) {
-        return AMR_ERR_ARG;
+    amr_err_t err = amr_plan_begin(pl, req, history, history_cap, out);
+    while (err == AMR_MORE) {
+        err = amr_plan_step(pl, UINT32_MAX, NULL);
     }
-    memset(out, 0, sizeof *out);
-    paths_t p;
-    paths_init(pl, &p);
-    out->path = p.best;
-    amr_err_t err = check_request(req, &out->proof);
-    if (err != AMR_OK) {
-        return err;
-    }
-    amr_problem_t *prob = &pl->prob;
-    set_problem(prob, req);
-    amr_swarm_params_t par;
-    amr_swarm_params_default(&par, req->algo);
-    par.seed = req->seed;
-    par.particles = req->particles ? req->particles : DEFAULT_PARTICLES;
-    par.iterations = req->iterations ? req->iterations : DEFAULT_ITERATIONS;
-    amr_tuning_t tuning; /* the named parameters: the mode's values unless given */
-    if (req->tuning == NULL) {
-        amr_tuning_default(&tuning, req->paper);
-    }
-    amr_swarm_params_tune(&par, req->tuning != NULL ? req->tuning : &tuning);
-    if (req->paper) {
-        return plan_paper(pl, req, &par, history, history_cap, &p, out);
-    }
-
-    uint32_t checks = 0;
-    float spread = req->map->resolution;
-    bool swarm = false;
-    const bool line = straight_line(prob, &p, &checks); /* 1 */
-    if (line) {
-        out->seed_kind = AMR_SEED_LINE;
-        out->seed_length = p.cost_best;
-    } else {
-        err = seed(pl, prob, &p, out, &spread); /* 2 */
-        if (err != AMR_OK) {
-            return err;
-        }
-        corridor_rounds(pl, prob, &p, out, &checks); /* 3 */
-    }
-    out->best_cost = p.cost_best;
-    if (!line) {
-        err = swarm_stage(pl, req, &par, spread, history, history_cap, &p, out, &checks,
-                          &swarm); /* 4 */
-        if (err != AMR_OK) {
-            return err;
-        }
-    }
-    for (uint32_t i = 0; !swarm && i < history_cap; ++i) {
-        history[i] = p.cost_best; /* no swarm: the best cost throughout */
-    }
-    /* 5; a corridor path at c = 0 bends only at obstacle corners and is
-     * the shortest through them: nothing to refine. */
-    const bool exact = out->corridor && !swarm && prob->clearance <= AMR_COLLIDE_TOL;
-    if (!line && !exact && p.n_best > 2) {
-        refine_stage(prob, &p, spread, &checks);
-    }
-    out->evaluations += checks;
-    if (!swarm) {
-        out->best_cost = p.cost_best;
-    }
-    return report(prob, p.best, p.n_best, out);
+    return err;
 }
 
 amr_err_t amr_plan_merge_bends(amr_planner_t *pl, amr_plan_result_t *res, float max_seg)

@@ -83,6 +83,23 @@
 #define AMR_PLAN_MAX_POINTS 128u
 #endif
 
+/* Planning in slices (amr_plan_step; docs/architecture.md, "Planning in
+ * slices"). Work units: the optimizer's steps weigh one per cost
+ * evaluation (its population per iteration); each search stage of the
+ * default pipeline (a lattice search, the flood, a corridor round, the
+ * refinement) weighs AMR_PLAN_STAGE_UNITS. AMR_MISSION_PLAN_UNITS is the
+ * mission's default budget per control period (amr_mission_config_t
+ * plan_units): with both at their defaults a search stage takes a period
+ * of its own and the optimizer AMR_MISSION_PLAN_UNITS / population
+ * iterations a period. Measured on the target (docs/reports/target_budget.md):
+ * a slice and a control step stay well under 168 MHz x Ts. */
+#ifndef AMR_PLAN_STAGE_UNITS
+#define AMR_PLAN_STAGE_UNITS 500u
+#endif
+#ifndef AMR_MISSION_PLAN_UNITS
+#define AMR_MISSION_PLAN_UNITS 500u
+#endif
+
 /* Nodes of the default planner's corridor stage (the visibility graph of
  * the obstacle corners near the seed path) in built-in memory, 37 B each
  * within the phase union. */
@@ -252,6 +269,12 @@
 #endif
 #if AMR_FLOOD_MAX_CELLS < 32 || AMR_FLOOD_MAX_CELLS > 16777216
 #error "AMR_FLOOD_MAX_CELLS must be in [32, 4096 * 4096]"
+#endif
+#if AMR_PLAN_STAGE_UNITS < 1 || AMR_PLAN_STAGE_UNITS > 1000000
+#error "AMR_PLAN_STAGE_UNITS must be in [1, 1000000]"
+#endif
+#if AMR_MISSION_PLAN_UNITS > 100000000
+#error "AMR_MISSION_PLAN_UNITS must be in [0, 100000000] (0: the whole plan in one period)"
 #endif
 #if AMR_PLAN_MAX_POINTS < 2 || AMR_PLAN_MAX_POINTS > 65535
 #error "AMR_PLAN_MAX_POINTS must be in [2, 65535]"

@@ -1,9 +1,11 @@
 /* One signed error enum for the whole core: 0 is success, negatives name
- * the failure (after lwIP err.h). Hosts turn codes into messages. */
+ * the failure (after lwIP err.h), the one positive value says a resumable
+ * call has more to do. Hosts turn codes into messages. */
 #ifndef AMR_ERR_H
 #define AMR_ERR_H
 
 typedef enum {
+    AMR_MORE = 1,           /* not an error: work remains, call again (amr_plan_step) */
     AMR_OK = 0,
     AMR_ERR_ARG = -1,       /* an argument is NULL, NaN, out of range */
     AMR_ERR_CAPACITY = -2,  /* larger than the caller's buffer or a config capacity */

@@ -134,6 +134,35 @@ typedef struct {
     uint32_t path_cap;           /* points */
 } amr_planner_ext_t;
 
+/* Path memory of a plan: the host's when attached, else built-in. */
+typedef struct {
+    float *best, *cand; /* swapped as candidates win */
+    float *steps;
+    uint32_t cap;
+    uint32_t n_best;
+    uint32_t n_cand;    /* a second seed kept in cand (0: none) */
+    float cost_best;
+} amr_plan_paths_t;
+
+/* What a plan in progress hands from one step to the next (amr_plan_begin,
+ * amr_plan_step); every array lives in the planner's workspace. */
+typedef struct {
+    amr_plan_request_t req;      /* a copy: the caller's request may go */
+    amr_plan_result_t *out;      /* the caller's, written as the plan goes */
+    float *history;              /* the caller's, as amr_plan's */
+    uint32_t history_cap;
+    amr_plan_paths_t p;
+    float spread;                /* the seed's lattice spacing */
+    uint32_t checks;             /* evaluations of the default pipeline */
+    uint32_t steps;              /* steps taken so far */
+    uint32_t units;              /* work units taken so far */
+    uint16_t shift;              /* the next lattice shift */
+    uint8_t stage;               /* the next step (planner.c) */
+    uint8_t rounds;              /* corridor rounds taken */
+    bool line, swarm;            /* the straight line is the path; the swarm ran */
+    amr_err_t err;               /* the answer, once done */
+} amr_plan_job_t;
+
 typedef struct {
     /* Phase memory: each stage uses one member at a time. */
     union {
@@ -159,6 +188,7 @@ typedef struct {
     float path_b[2 * AMR_PLAN_MAX_POINTS];
     float steps[AMR_PLAN_MAX_POINTS];
     amr_planner_ext_t ext;       /* zero: built-in memory only */
+    amr_plan_job_t job;          /* the plan in progress (amr_plan_step) */
 } amr_planner_t;
 
 /* Gives the planner host memory (copied; the arrays stay the caller's).
@@ -166,7 +196,7 @@ typedef struct {
  * when path_cap > 0 but a path array is missing, or path_cap < 2. */
 amr_err_t amr_planner_attach(amr_planner_t *pl, const amr_planner_ext_t *ext);
 
-/* Plans. Returns AMR_OK with out->success true when a verified path was
+/* Plans (amr_plan_begin, then amr_plan_step until the answer). Returns AMR_OK with out->success true when a verified path was
  * found; AMR_ERR_NO_PATH (out->success false) when none was, out->proof
  * saying what the answer rests on (default mode: always a proof);
  * AMR_ERR_BLOCKED when start or goal is inside an obstacle's clearance
@@ -177,6 +207,34 @@ amr_err_t amr_planner_attach(amr_planner_t *pl, const amr_planner_ext_t *ext);
  * cost after each iteration. */
 amr_err_t amr_plan(amr_planner_t *pl, const amr_plan_request_t *req, float *history,
                    uint32_t history_cap, amr_plan_result_t *out);
+
+/* The same plan in slices (docs/architecture.md, "Planning in slices"):
+ * amr_plan_begin checks the request and starts it (nothing else), each
+ * amr_plan_step goes on with it for at most budget work units and returns
+ * AMR_MORE while work remains, then amr_plan's answer (out, history and
+ * the path exactly as amr_plan gives them, bit for bit, whatever the
+ * budgets). A step is the planner's unit of resumption: the straight line,
+ * each lattice search, the flood, each corridor round, the refinement, the
+ * optimizer's initialisation and each of its iterations. Its weight in
+ * units is known before it runs: one per cost evaluation for the
+ * optimizer (its population), AMR_PLAN_STAGE_UNITS for a search stage
+ * (amr/config.h). A slice takes steps while their weights fit the budget,
+ * and at least one, so a step heavier than the budget takes a slice of
+ * its own; *used (may be NULL) gets the slice's units. req, history and
+ * out are read and written until the answer (req is copied); another
+ * amr_plan_begin or amr_plan on pl abandons the plan in progress.
+ * amr_plan_step before amr_plan_begin, or after the answer: AMR_ERR_STATE.
+ * amr_plan_begin returns AMR_MORE when the request is well-formed (then
+ * step), else the answer at once (as amr_plan, with the same out). */
+amr_err_t amr_plan_begin(amr_planner_t *pl, const amr_plan_request_t *req, float *history,
+                         uint32_t history_cap, amr_plan_result_t *out);
+amr_err_t amr_plan_step(amr_planner_t *pl, uint32_t budget, uint32_t *used);
+
+/* True while pl has a plan in progress (amr_plan_begin without its answer). */
+bool amr_plan_pending(const amr_planner_t *pl);
+
+/* Abandons the plan in progress, if any (its memory is then free). */
+void amr_plan_cancel(amr_planner_t *pl);
 
 /* For driving (the mission): merges the arc-wrapping vertex runs of res's
  * path in place (amr_path_merge_bends at res's clearance, runs of segments
