@@ -15,7 +15,7 @@ enum {
     O_MAP = 256, O_START, O_GOAL, O_CLEARANCE, O_ALGO, O_SEED, O_PARTICLES, O_ITERATIONS,
     O_WAYPOINTS, O_PAPER, O_POLISH, O_HISTORY, O_COST, O_MEMORY, O_SEEDS, O_SCENARIO, O_SET,
     O_TRACKING_MARGIN, O_ROBOT_MODEL, O_ROBOT,
-    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_REFERENCE_CSV, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_PATH, O_FAULT,
+    O_MAX_TIME, O_PEER_TIMEOUT, O_PEER_DROP, O_REALTIME, O_UNTIMED, O_LOG, O_REFERENCE_CSV, O_LCM_URL, O_HEADING, O_TRACKER_GAIN, O_PLAN_UNITS, O_REPLAN_AT, O_PATH, O_FAULT,
     O_FAULT_SEED, O_FAULT_OPTION, O_ALGOS, O_LSTAR, O_CSV, O_MD, O_PATHS, O_MOVINGAI, O_QUERIES,
     O_LIMIT, O_SEED0, O_SIZES
 };
@@ -65,6 +65,8 @@ static const opt_def_t k_opts[] = {
     {"lcm-url", required_argument, O_LCM_URL, R},
     {"heading", required_argument, O_HEADING, R},
     {"tracker-gain", required_argument, O_TRACKER_GAIN, R},
+    {"plan-units", required_argument, O_PLAN_UNITS, R},
+    {"replan-at", required_argument, O_REPLAN_AT, R},
     {"path", required_argument, O_PATH, R},
     {"fault", required_argument, O_FAULT, R},
     {"fault-seed", required_argument, O_FAULT_SEED, R},
@@ -206,6 +208,10 @@ static bool read_run(int id, const char *opt, const char *v, options_t *o, char 
         return bounded_float(opt, v, -(float)HOST_HEADING_MAX, (float)HOST_HEADING_MAX, false,
                              &o->heading, msg, len);
     case O_TRACKER_GAIN: return bounded_float(opt, v, 0.0f, 1.0f, true, &o->tracker_gain, msg, len);
+    case O_PLAN_UNITS:
+        o->have_plan_units = true;
+        return cli_uint(opt, v, 0, 100000000u, &o->plan_units, msg, len);
+    case O_REPLAN_AT: return cli_uint(opt, v, 1, UINT32_MAX, &o->replan_at, msg, len);
     case O_PATH: o->path = v; return true;
     case O_FAULT: return sim_faults_parse(&o->faults, opt, v, msg, len);
     case O_FAULT_SEED: return cli_uint(opt, v, 0, UINT32_MAX, &o->faults.hal.seed, msg, len);

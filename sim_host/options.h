@@ -55,6 +55,9 @@ typedef struct {
     float heading;
     bool have_heading;
     float tracker_gain;      /* 0: the mission's default */
+    bool have_plan_units;    /* --plan-units: work units planned per period (0: all in one) */
+    uint32_t plan_units;
+    uint32_t replan_at;      /* --replan-at: the period a replan is asked for (0: none) */
     const char *path;        /* --path PLAN.json: the path to drive, NULL to plan */
     sim_faults_t faults;     /* --fault SPEC (repeatable), --fault-seed N, ... */
     /* bench */

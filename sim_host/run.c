@@ -62,6 +62,12 @@ static const char k_run_options[] =
     "  --heading TH      initial heading, rad, |TH| <= " HOST_STR(HOST_HEADING_MAX) " (one turn; default:\n"
     "                    aligned with the path; with --scenario, of the robots\n"
     "                    whose start has none)\n"
+    "  --plan-units N    work units the mission plans per control period while\n"
+    "                    the robot holds (default 500; 0: the whole plan and\n"
+    "                    its trajectory in one period, as before slicing)\n"
+    "  --replan-at N     ask every robot's mission to replan from where it is\n"
+    "                    before its step N (counted from 1) if it is tracking\n"
+    "                    then (amr_mission_replan; the target's replan_at=N)\n"
     "  --tracker-gain G  fraction of the pose error corrected per period, (0, 1];\n"
     "                    default 1 (deadbeat, exact on the noise-free plant; at\n"
     "                    most 0.3 while the odometry shows lost commands). The\n"
@@ -328,6 +334,9 @@ static int setup(sim_world_t *w, amr_scenario_t *scn, options_t *o)
     sim_drop_init(&w->drop, o->peer_drop, o->faults.hal.seed);
     w->realtime = o->realtime;
     w->untimed = o->untimed;
+    w->plan_units_set = o->have_plan_units;
+    w->plan_units = o->plan_units;
+    w->replan_at = o->replan_at;
     w->set_text = o->set.text;
     float max_time = o->max_time > 0.0f ? o->max_time : scn_path != NULL ? SCENARIO_MAX_TIME : RUN_MAX_TIME;
     w->max_ticks = (uint32_t)(max_time / AMR_CONTROL_PERIOD_S);

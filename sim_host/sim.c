@@ -82,6 +82,10 @@ static void mission_config(sim_world_t *w, sim_robot_t *r, const amr_plan_reques
     }
     cfg->robot_id = r->id;
     cfg->schedule = !w->untimed;
+    if (w->plan_units_set) {
+        cfg->plan_units = w->plan_units;
+    }
+
     cfg->peer_separation = amr_robot_separation(w->clearance, &cfg->robot);
     snprintf(cfg->channel_prefix, sizeof cfg->channel_prefix, "AMR%d", (int)r->id);
 }
@@ -138,6 +142,7 @@ amr_err_t sim_add_robot(sim_world_t *w, const amr_scn_robot_t *sr, const amr_pla
         return AMR_ERR_CAPACITY;
     }
     amr_drive_init(&r->drive, r->start[0], r->start[1]);
+    r->drive.replan_at = w->replan_at;
     sim_motion_init(&r->motion, &r->m->cfg.limits, r->m->cfg.wheel_hw_max, &r->m->cfg.robot);
     r->collision_free = true;
     r->arrival_s = -1.0f;
@@ -204,9 +209,9 @@ static void deliver_local(sim_world_t *w)
     }
 }
 
-/* The firmware's work of period k (starting at time t); a reference
+/* The firmware's work of the period starting at time t; a reference
  * built in it (PLAN -> TRACK) goes to --reference-csv. */
-static void step_robot(sim_robot_t *r, uint32_t k, float t, ref_csv_t *ref_csv)
+static void step_robot(sim_robot_t *r, float t, ref_csv_t *ref_csv)
 {
     double tp = now_ms();
     bool planning = r->m->state == AMR_MISSION_PLAN;
@@ -216,7 +221,7 @@ static void step_robot(sim_robot_t *r, uint32_t k, float t, ref_csv_t *ref_csv)
         ref_csv_write(ref_csv, r->id, r->refs_written++, t, &r->m->traj);
     }
     float th;
-    if (k == 0 && !r->has_theta && amr_drive_start_heading(&r->drive, r->m, &th)) {
+    if (!r->has_theta && amr_drive_start_heading(&r->drive, r->m, &th)) {
         hal_host_set_pose(&r->hal, r->hal.pose.x, r->hal.pose.y, th); /* start aligned with the path */
     }
     if (st == AMR_MISSION_ARRIVED && r->arrival_s < 0.0f) r->arrival_s = t;
@@ -306,7 +311,7 @@ void sim_run(sim_world_t *w)
         bool passes = false, under_way = false, ticked = true;
         for (uint32_t i = 0; i < w->n; ++i) {
             if (!w->robot[i].local) continue;
-            step_robot(&w->robot[i], k, t, w->ref_csv);
+            step_robot(&w->robot[i], t, w->ref_csv);
             passes = passes || amr_drive_period_passes(&w->robot[i].drive);
         }
         for (uint32_t i = 0; i < w->n && passes && ticked; ++i) {

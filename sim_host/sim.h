@@ -116,6 +116,11 @@ typedef struct {
      * process draws the whole stream as one process does and uses its own
      * pairs, so the drops are the same) */
     sim_drop_t drop;
+    /* --plan-units, where given (else the mission's default), and
+     * --replan-at (0: none; amr_drive_t replan_at) */
+    bool plan_units_set;
+    uint32_t plan_units;
+    uint32_t replan_at;
     bool realtime;           /* --realtime: one period per Ts of wall time */
     bool untimed;            /* --untimed: the missions' schedule switched off */
     const char *set_text;    /* --set as given ("" when none) */

@@ -27,8 +27,13 @@ bool amr_drive_under_way(const amr_drive_t *d) { return under_way(d->st); }
 amr_mission_state_t amr_drive_step(amr_drive_t *d, amr_mission_t *m)
 {
     d->was_under_way = under_way(d->st);
+    if (d->replan_at > 0u && d->steps + 1u == d->replan_at) {
+        (void)amr_mission_replan(m); /* AMR_ERR_STATE when not tracking: nothing */
+    }
     d->st = amr_mission_step(m);
     d->steps++;
+    d->first_track = !d->tracked && d->st == AMR_MISSION_TRACK;
+    d->tracked = d->tracked || d->st == AMR_MISSION_TRACK;
     if (d->steps > 1) {
         const amr_wheel_cmd_t *c = &m->cmd;
         d->peak_tl = maxf(d->peak_tl, fabsf(c->tau_l));
@@ -40,7 +45,7 @@ amr_mission_state_t amr_drive_step(amr_drive_t *d, amr_mission_t *m)
 
 bool amr_drive_start_heading(const amr_drive_t *d, const amr_mission_t *m, float *theta)
 {
-    if (d->steps != 1 || d->st != AMR_MISSION_TRACK) {
+    if (!d->first_track) {
         return false;
     }
     amr_traj_ref_t r0;
@@ -59,7 +64,7 @@ void amr_drive_settle(amr_drive_t *d, amr_mission_t *m, float x, float y)
             d->final_sent = true;
         }
         d->driven += amr_distf(d->last[0], d->last[1], x, y);
-        if (d->was_under_way) {
+        if (d->was_under_way && d->tracked && !d->first_track) {
             d->max_ct = maxf(d->max_ct, amr_traj_distance(&m->traj, x, y));
             amr_traj_ref_t ref;
             amr_mission_reference(m, &ref);

@@ -25,7 +25,7 @@
 #endif
 
 /* --- telemetry: mission_telemetry.c --- */
-static void set_state(amr_mission_t *m, amr_mission_state_t st, const char *detail)
+void amr_mission_set_state(amr_mission_t *m, amr_mission_state_t st, const char *detail)
 {
     if (m->state != st) {
         m->state = st;
@@ -86,6 +86,10 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->schedules = 0;
     m->sched_failures = 0;
     m->sched_waits = 0;
+    m->plan_phase = AMR_MISSION_PLAN_NONE;
+    m->plan_periods = 0;
+    m->plan_restarts = 0;
+    amr_plan_cancel(&m->planner);
     m->rejected_logged = 0;
     m->cfg.peer_guard.ts = m->cfg.limits.ts;
     m->cfg.peer_guard.own_id = cfg->robot_id;
@@ -117,7 +121,8 @@ amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y)
     m->arrived_short = false;
     m->aside = AMR_MISSION_ASIDE_NONE;
     m->arrived_aside = false;
-    set_state(m, AMR_MISSION_PLAN, "goal set: plan");
+    m->plan_phase = AMR_MISSION_PLAN_NONE;
+    amr_mission_set_state(m, AMR_MISSION_PLAN, "goal set: plan");
     return AMR_OK;
 }
 
@@ -136,7 +141,7 @@ static void send(amr_mission_t *m, const amr_wheel_cmd_t *c)
  * rest from the last command, (0 - v) / Ts and (0 - w) / Ts; a second stop
  * in the same period keeps them (amr_mission_step clears them when a
  * period begins at rest). */
-static void stop(amr_mission_t *m)
+void amr_mission_stop(amr_mission_t *m)
 {
     const float ts = m->cfg.limits.ts;
     float acc_lin = m->cmd.acc_lin, acc_ang = m->cmd.acc_ang;
@@ -151,65 +156,12 @@ static void stop(amr_mission_t *m)
     amr_tracker_reset(&m->tracker); /* the commands in flight are discarded */
 }
 
-static void fault(amr_mission_t *m, amr_err_t why)
+void amr_mission_fault(amr_mission_t *m, amr_err_t why)
 {
     m->fault = why;
-    stop(m);
-    set_state(m, AMR_MISSION_FAULT, amr_err_str(why));
+    amr_mission_stop(m);
+    amr_mission_set_state(m, AMR_MISSION_FAULT, amr_err_str(why));
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_FAULT, (int16_t)why, amr_err_str(why));
-}
-
-static void plan(amr_mission_t *m, const hal_pose_t *pose)
-{
-    amr_plan_request_t req = m->cfg.plan;
-    req.start[0] = pose->x;
-    req.start[1] = pose->y;
-    req.goal[0] = m->goal[0];
-    req.goal[1] = m->goal[1];
-    amr_err_t err;
-    float traj_c = req.clearance;
-    if (m->path_given && m->aside == AMR_MISSION_ASIDE_NONE) {
-        err = amr_mission_given_path(m, pose->x, pose->y, &traj_c); /* mission_path.c */
-    } else {
-        m->path_given = false;
-        /* the tracking margin's tries and the merged bends (mission_path.c):
-         * the path the robot drives, which PATH carries */
-        float plan_c = req.clearance;
-        err = amr_mission_plan_path(&m->planner, &req, m->cfg.tracking_margin, m->cfg.robot.L,
-                                    m->history, AMR_MISSION_HISTORY, &m->plan, &plan_c, &traj_c);
-        req.clearance = plan_c;
-    }
-    if (m->replanning) {
-        m->replanning = false;
-        m->replans++;
-    }
-    amr_mission_pub_plan(m, &req, err == AMR_OK);
-    if (err == AMR_OK) {
-        m->ref_cached = false;
-        err = amr_traj_build(&m->traj, req.map, traj_c, m->plan.path, m->plan.n_points,
-                             &m->cfg.limits);
-    }
-    if (err != AMR_OK && m->aside == AMR_MISSION_ASIDE_GOING) {
-        /* no way to the refuge with this planner (a swarm may miss what
-         * the flood found): back to the real goal, the peer rules keep it
-         * safe meanwhile */
-        m->goal[0] = m->real_goal[0];
-        m->goal[1] = m->real_goal[1];
-        m->aside = AMR_MISSION_ASIDE_NONE;
-        return; /* still PLAN: plans for the goal next period */
-    }
-    if (err != AMR_OK) {
-        fault(m, err);
-        return;
-    }
-    m->t = 0.0f;
-    m->t_total = 0.0f;
-    m->aligned = false;
-    amr_tracker_reset(&m->tracker);
-    /* timed (and shared) in the first period of tracking, from the pose
-     * it starts from */
-    m->sched_mode = AMR_MISSION_SCHED_NONE;
-    set_state(m, AMR_MISSION_TRACK, "planned: track");
 }
 
 void amr_mission_reference(const amr_mission_t *m, amr_traj_ref_t *ref)
@@ -224,13 +176,22 @@ static void replan(amr_mission_t *m, int16_t code, const char *why)
 {
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_FAULT, code, why);
     if (m->replans >= m->cfg.max_replans) {
-        fault(m, AMR_ERR_GAVE_UP);
+        amr_mission_fault(m, AMR_ERR_GAVE_UP);
         return;
     }
-    stop(m);
+    amr_mission_stop(m);
     m->replanning = true;
-    set_state(m, AMR_MISSION_PLAN, "replan");
+    amr_mission_set_state(m, AMR_MISSION_PLAN, "replan");
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_REPLAN, code, "replan from here");
+}
+
+amr_err_t amr_mission_replan(amr_mission_t *m)
+{
+    if (m == NULL || m->state != AMR_MISSION_TRACK) {
+        return AMR_ERR_STATE;
+    }
+    replan(m, AMR_MISSION_EV_REQUEST, "a replan was asked for");
+    return AMR_OK;
 }
 
 /* --- fleet (docs/fleet.md) and map updates --- */
@@ -318,7 +279,7 @@ static void command_towards(amr_mission_t *m, const amr_pose_t *pose, const amr_
     amr_wheel_cmd_t c;
     amr_err_t err = amr_tracker_track(&m->tracker, pose, now, next, &c);
     if (err != AMR_OK) {
-        fault(m, err);
+        amr_mission_fault(m, err);
         return;
     }
     send(m, &c);
@@ -340,13 +301,13 @@ static bool arrived_or_lost(amr_mission_t *m, const amr_pose_t *here, const amr_
         amr_traj_sample(&m->traj, m->t - (float)m->tracker.delay * ts, &acted);
     }
     if (m->aligned && acted.done && amr_normf(ex, ey) <= m->cfg.goal_tolerance) {
-        stop(m);
+        amr_mission_stop(m);
         if (m->aside == AMR_MISSION_ASIDE_GOING) {
             m->aside = AMR_MISSION_ASIDE_WAITING; /* at the refuge: wait there */
             m->aside_since = m->ticks;
             return true;
         }
-        set_state(m, AMR_MISSION_ARRIVED, "arrived");
+        amr_mission_set_state(m, AMR_MISSION_ARRIVED, "arrived");
         return true;
     }
     if (m->cfg.replan_drift > 0.0f &&
@@ -397,7 +358,7 @@ static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *
     if (amr_mission_schedule_waits(m)) {
         /* its timing waits here for a robot of higher priority */
         m->t_total -= ts;
-        stop(m);
+        amr_mission_stop(m);
         return true;
     }
     float lag = amr_distf(pose->x, pose->y, now->x, now->y);
@@ -426,10 +387,10 @@ static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *
     m->t = t_before;
     m->t_total -= ts;
     m->peer_holds++;
-    stop(m);
+    amr_mission_stop(m);
     if (rule == PEER_SHORT) {
         m->arrived_short = true;
-        set_state(m, AMR_MISSION_ARRIVED, "arrived short of a goal a peer occupies");
+        amr_mission_set_state(m, AMR_MISSION_ARRIVED, "arrived short of a goal a peer occupies");
     }
     return true;
 }
@@ -513,9 +474,9 @@ static void consider_aside(amr_mission_t *m, const hal_pose_t *pose)
     m->aside = AMR_MISSION_ASIDE_GOING;
     m->aside_for = yield_to;
     m->asides++;
-    stop(m);
+    amr_mission_stop(m);
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_REPLAN, AMR_MISSION_EV_ASIDE, "move aside for a peer");
-    set_state(m, AMR_MISSION_PLAN, "move aside");
+    amr_mission_set_state(m, AMR_MISSION_PLAN, "move aside");
 }
 
 /* At the refuge: wait until the peer is parked, or its remaining path is
@@ -550,7 +511,7 @@ static void aside_release(amr_mission_t *m)
         if (!amr_mission_peer_moving(p->state) && amr_distf(p->x, p->y, m->real_goal[0], m->real_goal[1]) < keep) {
             m->aside = AMR_MISSION_ASIDE_DONE;
             m->arrived_aside = true;
-            set_state(m, AMR_MISSION_ARRIVED, "arrived aside: a parked peer holds the goal");
+            amr_mission_set_state(m, AMR_MISSION_ARRIVED, "arrived aside: a parked peer holds the goal");
             return;
         }
     }
@@ -559,7 +520,7 @@ static void aside_release(amr_mission_t *m)
     m->aside = AMR_MISSION_ASIDE_NONE;
     m->arrived_short = false;
     m->arrived_aside = false;
-    set_state(m, AMR_MISSION_PLAN, "back to the goal");
+    amr_mission_set_state(m, AMR_MISSION_PLAN, "back to the goal");
 }
 
 /* One period of TRACK: the pose estimate and prediction, the turn to the
@@ -568,7 +529,7 @@ static void aside_release(amr_mission_t *m)
 static void track(amr_mission_t *m, const hal_pose_t *hp)
 {
     if (m->aside == AMR_MISSION_ASIDE_WAITING) {
-        stop(m);
+        amr_mission_stop(m);
         aside_release(m);
         return;
     }
@@ -581,14 +542,14 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
     amr_tracker_sent_t odo = amr_tracker_wheels(&m->tracker, hp->v, hp->w);
     if (amr_tracker_predict(&m->tracker, &meas, m->cfg.odometry ? &odo : NULL, &here, &pose) !=
         AMR_OK) {
-        fault(m, AMR_ERR_ARG);
+        amr_mission_fault(m, AMR_ERR_ARG);
         return;
     }
     if (m->tracker.lossy > 0u && m->tracker.delay > 0u &&
         !amr_tracker_in_flight_free(&m->tracker, m->cfg.plan.map, m->cfg.plan.clearance, &here)) {
         m->t_total += ts;
         m->brakes++;
-        stop(m);
+        amr_mission_stop(m);
         return;
     }
     amr_traj_ref_t next;
@@ -634,7 +595,7 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
     }
     bool map_changed = hal_map_updated(m->hal); /* consumed in every state */
     if (hal_pose_get(m->hal, &pose) != AMR_OK) {
-        fault(m, AMR_ERR_STATE);
+        amr_mission_fault(m, AMR_ERR_STATE);
         return m->state;
     }
     if (m->cfg.peer_separation > 0.0f) {
@@ -647,7 +608,7 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
     }
     switch (m->state) {
     case AMR_MISSION_PLAN:
-        plan(m, &pose);
+        amr_mission_plan_period(m, &pose, map_changed); /* mission_plan.c */
         break;
     case AMR_MISSION_TRACK:
         if (map_changed && !amr_mission_path_free(&m->traj, m->cfg.plan.map, m->cfg.plan.clearance,
@@ -661,7 +622,7 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
     case AMR_MISSION_IDLE:
     case AMR_MISSION_ARRIVED:
     case AMR_MISSION_FAULT:
-        stop(m);
+        amr_mission_stop(m);
         break;
     }
     amr_mission_pub_tick(m, &pose);

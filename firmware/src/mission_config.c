@@ -56,4 +56,5 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     cfg->schedule = true;
     cfg->aside_radius = 6.0f;
     cfg->aside_wait_s = 60.0f;
+    cfg->plan_units = AMR_MISSION_PLAN_UNITS; /* sliced: the control period is kept */
 }

@@ -5,14 +5,60 @@
 #include "amr/mission.h"
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "amr/collide.h"
 #include "amr/cost.h"
 #include "amr/mathf.h"
 
-amr_err_t amr_mission_plan_path(amr_planner_t *pl, const amr_plan_request_t *req, float margin,
-                                float max_seg, float *history, uint32_t history_cap,
-                                amr_plan_result_t *res, float *plan_c, float *traj_c)
+/* The tries from i on (err: the answer when none is made): the first that gets under way (AMR_MORE), or
+ * the answer (a request that is neither blocked nor without a path at
+ * some try, or the last try's). */
+static amr_err_t try_from(amr_path_job_t *j, amr_planner_t *pl, uint8_t i,
+                          const amr_plan_request_t *req, float *history, uint32_t history_cap,
+                          amr_plan_result_t *res, amr_err_t err)
+{
+    amr_plan_request_t r = *req; /* req may be the planner's own copy */
+    for (; i < 3u; ++i) {
+        if (i > 0 && !(j->tries[i] < j->tries[i - 1])) {
+            continue;
+        }
+        r.clearance = j->tries[i];
+        j->i = i;
+        err = amr_plan_begin(pl, &r, history, history_cap, res);
+        j->plan_c = j->tries[i];
+        j->traj_c = i == 0 ? j->tries[1] : j->tries[i];
+        if (err == AMR_MORE || (err != AMR_ERR_BLOCKED && err != AMR_ERR_NO_PATH)) {
+            break;
+        }
+    }
+    return err;
+}
+
+/* A try's answer: the next try where it found none, else the path's bends
+ * merged. */
+static amr_err_t try_done(amr_path_job_t *j, amr_planner_t *pl, amr_err_t err)
+{
+    amr_plan_result_t *res = pl->job.out;
+    if ((err == AMR_ERR_BLOCKED || err == AMR_ERR_NO_PATH) && j->i < 2u) {
+        return try_from(j, pl, (uint8_t)(j->i + 1u), &pl->job.req, pl->job.history,
+                        pl->job.history_cap, res, err);
+    }
+    if (err == AMR_OK) {
+        /* The trajectory's fillets in place of the arcs the planner wraps
+         * round corners (runs of segments shorter than the wheel base): the
+         * path the robot drives. */
+        amr_plan_merge_bends(pl, res, j->max_seg);
+        if (res->n_points > AMR_TRAJ_MAX_POINTS) {
+            err = AMR_ERR_CAPACITY; /* more corners than the trajectory takes */
+        }
+    }
+    return err;
+}
+
+amr_err_t amr_mission_path_begin(amr_path_job_t *j, amr_planner_t *pl, const amr_plan_request_t *req,
+                                 float margin, float max_seg, float *history, uint32_t history_cap,
+                                 amr_plan_result_t *res)
 {
     /* Plan with the tracking margin so that the driven path keeps the
      * clearance, and AMR_MISSION_FILLET_SLACK more so that the trajectory's
@@ -20,33 +66,40 @@ amr_err_t amr_mission_plan_path(amr_planner_t *pl, const amr_plan_request_t *req
      * wraps tightly; where that does not fit (start or goal near a wall, a
      * passage only just wide enough) plan at clearance + margin, then at
      * the clearance itself. */
-    amr_plan_request_t r = *req;
     const float c = req->clearance;
-    const float tries[3] = {c + margin + AMR_MISSION_FILLET_SLACK, c + margin, c};
-    amr_err_t err = AMR_ERR_NO_PATH;
-    *traj_c = c;
-    *plan_c = c;
-    for (unsigned i = 0; i < 3; ++i) {
-        if (i > 0 && !(tries[i] < tries[i - 1])) {
-            continue;
-        }
-        r.clearance = tries[i];
-        err = amr_plan(pl, &r, history, history_cap, res);
-        *plan_c = tries[i];
-        *traj_c = i == 0 ? tries[1] : tries[i];
-        if (err != AMR_ERR_BLOCKED && err != AMR_ERR_NO_PATH) {
-            break;
-        }
+    j->tries[0] = c + margin + AMR_MISSION_FILLET_SLACK;
+    j->tries[1] = c + margin;
+    j->tries[2] = c;
+    j->max_seg = max_seg;
+    j->plan_c = c;
+    j->traj_c = c;
+    amr_err_t err = try_from(j, pl, 0, req, history, history_cap, res, AMR_ERR_NO_PATH);
+    if (err == AMR_MORE) {
+        return err;
     }
-    if (err == AMR_OK) {
-        /* The trajectory's fillets in place of the arcs the planner wraps
-         * round corners (runs of segments shorter than the wheel base): the
-         * path the robot drives. */
-        amr_plan_merge_bends(pl, res, max_seg);
-        if (res->n_points > AMR_TRAJ_MAX_POINTS) {
-            err = AMR_ERR_CAPACITY; /* more corners than the trajectory takes */
-        }
+    /* no try got under way: its answer (an argument error, or the last
+     * try's) */
+    return err == AMR_OK ? try_done(j, pl, err) : err;
+}
+
+amr_err_t amr_mission_path_step(amr_path_job_t *j, amr_planner_t *pl, uint32_t budget,
+                                uint32_t *used)
+{
+    amr_err_t err = amr_plan_step(pl, budget, used);
+    return err == AMR_MORE || err == AMR_ERR_STATE ? err : try_done(j, pl, err);
+}
+
+amr_err_t amr_mission_plan_path(amr_planner_t *pl, const amr_plan_request_t *req, float margin,
+                                float max_seg, float *history, uint32_t history_cap,
+                                amr_plan_result_t *res, float *plan_c, float *traj_c)
+{
+    amr_path_job_t j;
+    amr_err_t err = amr_mission_path_begin(&j, pl, req, margin, max_seg, history, history_cap, res);
+    while (err == AMR_MORE) {
+        err = amr_mission_path_step(&j, pl, UINT32_MAX, NULL);
     }
+    *plan_c = j.plan_c;
+    *traj_c = j.traj_c;
     return err;
 }
 
@@ -92,6 +145,8 @@ amr_err_t amr_mission_set_path(amr_mission_t *m, const float *xy, uint32_t n, ui
         return AMR_ERR_STATE;
     }
     if (m->state == AMR_MISSION_PLAN) {
+        amr_plan_cancel(&m->planner); /* its path memory is the given path's */
+        m->plan_phase = AMR_MISSION_PLAN_NONE;
         m->goal[0] = xy[2 * n - 2]; /* in place of the plan not yet made */
         m->goal[1] = xy[2 * n - 1];
     } else {

@@ -1,7 +1,8 @@
 /* The mission's telemetry (DESIGN.md 4): PATH, CONVERGENCE and TRAJ with
  * a plan, STATE and WHEEL_CMD every period, EVENT on changes; encoded into
  * the mission's buffer and handed to the HAL; and the reference's timing.
- * Private to mission.c, mission_telemetry.c and mission_schedule.c. */
+ * Private to mission.c, mission_telemetry.c, mission_schedule.c,
+ * mission_path.c and mission_plan.c. */
 #ifndef AMR_MISSION_TELEMETRY_H
 #define AMR_MISSION_TELEMETRY_H
 
@@ -9,6 +10,16 @@
 #include <stdint.h>
 
 #include "amr/mission.h"
+
+/* mission.c: the state (an EVENT when it changes), the motors stopped
+ * (the command logged as sent), a fault (stopped, FAULT). */
+void amr_mission_set_state(amr_mission_t *m, amr_mission_state_t st, const char *detail);
+void amr_mission_stop(amr_mission_t *m);
+void amr_mission_fault(amr_mission_t *m, amr_err_t why);
+
+/* mission_plan.c: one period of PLAN (a slice of the plan, the motors
+ * held); a map update restarts a plan in progress. */
+void amr_mission_plan_period(amr_mission_t *m, const hal_pose_t *pose, bool map_changed);
 
 void amr_mission_pub_event(amr_mission_t *m, int8_t kind, int16_t code, const char *detail);
 void amr_mission_pub_plan(amr_mission_t *m, const amr_plan_request_t *req, bool ok);

@@ -115,7 +115,22 @@ typedef struct {
     bool schedule;
     float aside_radius;          /* m */
     float aside_wait_s;          /* s */
+    /* Planning in slices (docs/architecture.md): the work units
+     * (amr_plan_step) the mission plans per control period, while it holds
+     * the motors every period; each period of planning is a period of
+     * simulated time. 0: the whole plan, and the trajectory, in one period
+     * (the behaviour before slicing; a period then overruns on the target). */
+    uint32_t plan_units;
 } amr_mission_config_t;
+
+/* The tracking margin's tries of a mission's plan in progress
+ * (amr_mission_path_begin / amr_mission_path_step). */
+typedef struct {
+    float tries[3];              /* clearances: c + margin + slack, c + margin, c */
+    float max_seg;               /* the bends merged (amr_plan_merge_bends) */
+    float plan_c, traj_c;        /* the try in progress: planned at, fillets at */
+    uint8_t i;                   /* the try in progress */
+} amr_path_job_t;
 
 /* tracking margin 0.03 m, motors 1.0 m/s, gain 1, no actuation delay,
  * pose filter 1 (off), odometry on, feedback reserve 0.2 (the default
@@ -184,7 +199,19 @@ typedef struct {
     uint32_t schedules;          /* timings searched */
     uint32_t sched_failures;     /* of them, with no safe timing found (untimed) */
     uint32_t sched_waits;        /* periods waited as timed */
+    /* planning in slices (mission_plan.c) */
+    uint8_t plan_phase;          /* AMR_MISSION_PLAN_* */
+    float plan_start[2];         /* where the plan in progress starts */
+    amr_path_job_t path_job;     /* its tracking margin's tries */
+    uint32_t plan_periods;       /* periods spent in PLAN, every plan */
+    uint32_t plan_restarts;      /* plans begun again: the map changed meanwhile */
 } amr_mission_t;
+
+/* plan_phase: the next period of PLAN begins a plan; a path is being
+ * planned in slices; the path is there, the trajectory is built next. */
+#define AMR_MISSION_PLAN_NONE 0u
+#define AMR_MISSION_PLAN_PATH 1u
+#define AMR_MISSION_PLAN_TRAJ 2u
 
 /* sched_mode: no reference yet; timed around every moving robot of higher
  * priority that shared a trajectory (the peer rules still apply); untimed
@@ -229,6 +256,25 @@ amr_err_t amr_mission_plan_path(amr_planner_t *pl, const amr_plan_request_t *req
                                 float max_seg, float *history, uint32_t history_cap,
                                 amr_plan_result_t *res, float *plan_c, float *traj_c);
 
+/* The same in slices: amr_mission_path_begin starts the first try
+ * (AMR_MORE, or the answer when no try got under way), each
+ * amr_mission_path_step goes on for at most budget work units
+ * (amr_plan_step; a new try begins in the step after the one that ended
+ * the last) and returns AMR_MORE, then amr_mission_plan_path's answer, in
+ * res (given to begin) and j->plan_c, j->traj_c. */
+amr_err_t amr_mission_path_begin(amr_path_job_t *j, amr_planner_t *pl, const amr_plan_request_t *req,
+                                 float margin, float max_seg, float *history, uint32_t history_cap,
+                                 amr_plan_result_t *res);
+amr_err_t amr_mission_path_step(amr_path_job_t *j, amr_planner_t *pl, uint32_t budget,
+                                uint32_t *used);
+
+/* Asks a tracking mission to plan again from where the robot is (an
+ * operator's or a supervisor's request): as a drift replan, it stops,
+ * reports REPLAN (code AMR_MISSION_EV_REQUEST) and plans in the coming
+ * steps; counted in replans (beyond max_replans it faults,
+ * AMR_ERR_GAVE_UP). AMR_ERR_STATE when it is not tracking. */
+amr_err_t amr_mission_replan(amr_mission_t *m);
+
 /* One control period: reads the pose, plans or computes and sends the
  * wheel command. Returns the state after the step. */
 amr_mission_state_t amr_mission_step(amr_mission_t *m);
@@ -239,6 +285,7 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m);
 #define AMR_MISSION_EV_TIMEOUT 2 /* the goal was not reached in time */
 #define AMR_MISSION_EV_BLOCKED 3 /* a map update blocked the path ahead */
 #define AMR_MISSION_EV_ASIDE 4   /* it moves aside for a peer (REPLAN) */
+#define AMR_MISSION_EV_REQUEST 5 /* a replan was asked for (amr_mission_replan) */
 
 /* True when the chords the robot will drive from (x, y) along the
  * reference from time t to its end (samples every ts, as the tracker
