@@ -13,6 +13,11 @@
  *   start=X,Y goal=X,Y   metres (default: the map's mission in the same
  *                   list, Case A's (0.75, 7.5) -> (4.7, 3.0))
  *   algo=NAME seed=N clearance=C particles=N iterations=N waypoints=N paper=0|1
+ *   plan_units=N    run: work units planned per period (amr_sim run
+ *                   --plan-units; 0: the whole plan in one period)
+ *   replan_at=N     run: a replan asked for before step N (--replan-at)
+ *   slice=N         plan: in slices of N work units (amr_plan_step); the
+ *                   plan is amr_plan's, the longest slice printed
  *
  * Every float is printed as its IEEE-754 bits (0x%08x) so that the target
  * test compares the host's and the target's answers bit for bit.
@@ -40,6 +45,9 @@
 #include "startup.h"
 
 #define INSN_PER_CYCLE 40u /* QEMU -icount shift=0: 1 ns per instruction, 25 MHz clock */
+/* What one period allows a 168 MHz part (about one instruction a cycle):
+ * 168 MHz x Ts, in instructions; the port counts the periods beyond it. */
+#define PERIOD_BUDGET_INSN ((uint32_t)(168000000.0f * AMR_CONTROL_PERIOD_S + 0.5f))
 #define MAX_TICKS 6000u
 
 typedef struct {
@@ -48,6 +56,9 @@ typedef struct {
     float start[2], goal[2];
     bool have_start, have_goal;
     amr_plan_request_t req;
+    bool have_plan_units;  /* run: plan_units=N (work units a period; else the default) */
+    uint32_t plan_units;   /* plan: slice=N plans in slices of N units (0: amr_plan) */
+    uint32_t replan_at;    /* run: replan_at=N asks for a replan before step N */
 } fw_args_t;
 
 /* Everything big lives here, in .bss: the mission (its planner workspace
@@ -207,6 +218,11 @@ static int parse_key(fw_args_t *a, const char *tok, size_t kn, const char *v, si
     } else if (key_is(tok, kn, "waypoints")) {
         ok = parse_u32(v, vn, &u) && u <= 0xFFFFu;
         a->req.waypoints = (uint16_t)u;
+    } else if (key_is(tok, kn, "plan_units") || key_is(tok, kn, "slice")) {
+        ok = parse_u32(v, vn, &a->plan_units) && a->plan_units <= 100000000u;
+        a->have_plan_units = true;
+    } else if (key_is(tok, kn, "replan_at")) {
+        ok = parse_u32(v, vn, &a->replan_at) && a->replan_at > 0u;
     } else if (key_is(tok, kn, "paper")) {
         ok = parse_u32(v, vn, &u) && u <= 1u;
         a->req.paper = u == 1u;
@@ -424,10 +440,37 @@ static int do_plan(const fw_args_t *a)
         board_fault("hal_cm_init");
     }
     amr_plan_result_t res;
+    amr_planner_t *pl = &g_mission.planner;
     uint64_t c0 = hal_cm_cycles(&g_hal);
-    amr_err_t rc = amr_plan(&g_mission.planner, &req, g_mission.history, AMR_MISSION_HISTORY, &res);
+    amr_err_t rc;
+    uint32_t slices = 0, units_max = 0;
+    uint64_t slice_max = 0;
+    if (a->plan_units == 0u) {
+        rc = amr_plan(pl, &req, g_mission.history, AMR_MISSION_HISTORY, &res);
+    } else {
+        rc = amr_plan_begin(pl, &req, g_mission.history, AMR_MISSION_HISTORY, &res);
+        while (rc == AMR_MORE) {
+            uint32_t used = 0;
+            uint64_t s0 = hal_cm_cycles(&g_hal);
+            rc = amr_plan_step(pl, a->plan_units, &used);
+            uint64_t d = (hal_cm_cycles(&g_hal) - s0) * INSN_PER_CYCLE;
+            slice_max = d > slice_max ? d : slice_max;
+            units_max = used > units_max ? used : units_max;
+            ++slices;
+        }
+    }
     uint64_t c1 = hal_cm_cycles(&g_hal);
     print_plan(a, rc, &res, (c1 - c0) * INSN_PER_CYCLE);
+    if (a->plan_units > 0u) {
+        sh_line_t l;
+        sh_line_init(&l);
+        sh_line_str(&l, "slices");
+        kv_u32(&l, "units", a->plan_units);
+        kv_u32(&l, "count", slices);
+        kv_u32(&l, "units_max", units_max);
+        kv_u64(&l, "insn_max", slice_max);
+        sh_line_flush(&l);
+    }
     print_budget();
     if (rc == AMR_OK && res.success) {
         return 0;
@@ -435,15 +478,41 @@ static int do_plan(const fw_args_t *a)
     return rc == AMR_ERR_NO_PATH ? 2 : 1;
 }
 
-/* The instructions of a run: the plan, and per control step the step, the
- * telemetry it sent (framing and the UART, which a real board would hand
- * to DMA) and the control without it; apart, the tracking steps that timed
- * the reference and shared it (TRAJ: the first after each plan, and any
- * re-timing), planning work that runs inside a period. */
+/* The instructions of a run: the first plan (all its periods), and per
+ * control step the step, the telemetry it sent (framing and the UART,
+ * which a real board would hand to DMA) and the control without it;
+ * apart, the tracking steps that timed the reference and shared it (TRAJ:
+ * the first after each plan, and any re-timing), planning work that runs
+ * inside a period; the planning steps (a slice each, every plan), and the
+ * longest step of all. */
 typedef struct {
     uint64_t plan, step_sum, step_max, send_sum, ctl_max, share_max;
-    uint32_t steps, share_steps;
+    uint64_t plan_max, longest;
+    uint32_t steps, share_steps, plan_steps;
 } run_insn_t;
+
+/* One step's d instructions (ds of them telemetry) into in: prev and st
+ * the states before and after, traj whether it built or shared a
+ * reference, first whether the first plan was still under way. */
+static void count_step(run_insn_t *in, amr_mission_state_t prev, amr_mission_state_t st,
+                       bool traj, bool first, uint64_t d, uint64_t ds)
+{
+    in->longest = d > in->longest ? d : in->longest;
+    if (prev == AMR_MISSION_PLAN) {
+        in->plan += first ? d : 0u;
+        in->plan_max = d > in->plan_max ? d : in->plan_max;
+        ++in->plan_steps;
+    } else if (prev == AMR_MISSION_TRACK && traj) {
+        in->share_max = d > in->share_max ? d : in->share_max; /* timed and shared: planning */
+        ++in->share_steps;
+    } else if (prev == AMR_MISSION_TRACK && st == AMR_MISSION_TRACK) {
+        in->step_sum += d; /* control steps only: a replan is a plan */
+        in->step_max = d > in->step_max ? d : in->step_max;
+        in->send_sum += ds;
+        in->ctl_max = d - ds > in->ctl_max ? d - ds : in->ctl_max;
+        ++in->steps;
+    }
+}
 
 /* The run's summary lines ("run", "insn"), its path and the budget. */
 static void print_run(const fw_args_t *a, const amr_drive_t *drive, const run_insn_t *in)
@@ -472,6 +541,8 @@ static void print_run(const fw_args_t *a, const amr_drive_t *drive, const run_in
     kv_u32(&l, "frame_errors", g_hal.frame_errors);
     kv_u32(&l, "telemetry_errors", g_mission.telemetry_errors);
     kv_u32(&l, "overruns", g_hal.overruns);
+    kv_u32(&l, "budget_overruns", g_hal.budget_overruns);
+    kv_u32(&l, "plan_periods", g_mission.plan_periods);
     kv_u32(&l, "watchdog_trips", g_hal.watchdog_trips);
     sh_line_flush(&l);
     sh_line_init(&l);
@@ -485,6 +556,11 @@ static void print_run(const fw_args_t *a, const amr_drive_t *drive, const run_in
     kv_u64(&l, "control_max", in->ctl_max);
     kv_u32(&l, "share_steps", in->share_steps);
     kv_u64(&l, "share_max", in->share_max);
+    kv_u32(&l, "plan_steps", in->plan_steps);
+    kv_u64(&l, "plan_max", in->plan_max);
+    kv_u64(&l, "longest", in->longest);
+    kv_u64(&l, "period_work_max", (uint64_t)g_hal.work_max * INSN_PER_CYCLE);
+    kv_u32(&l, "period_budget", PERIOD_BUDGET_INSN);
     sh_line_flush(&l);
     print_path(&g_mission.plan);
     print_robot();
@@ -498,6 +574,9 @@ static int do_run(const fw_args_t *a)
     amr_mission_config_set_robot(&cfg, &amr_rom_robot); /* robots/paper.yaml, by robot2c */
     cfg.plan = a->req;
     cfg.plan.map = &g_map;
+    if (a->have_plan_units) {
+        cfg.plan_units = a->plan_units;
+    }
     if (hal_cm_init(&g_hal, a->start[0], a->start[1], 0.0f, cfg.robot.L, AMR_CONTROL_PERIOD_S,
                     MAX_TICKS) != AMR_OK) {
         board_fault("hal_cm_init");
@@ -507,56 +586,47 @@ static int do_run(const fw_args_t *a)
         board_fault("mission init");
     }
     /* the period's steps of every application (amr/drive.h, as amr_sim
-     * run): the first step plans, in one period */
+     * run): the first steps plan, a slice a period */
     amr_drive_t drive;
     amr_drive_init(&drive, g_hal.pose.x, g_hal.pose.y);
-    uint64_t c0 = hal_cm_cycles(&g_hal);
-    amr_drive_step(&drive, &g_mission);
-    uint64_t plan_insn = (hal_cm_cycles(&g_hal) - c0) * INSN_PER_CYCLE;
-    float th;
-    if (amr_drive_start_heading(&drive, &g_mission, &th)) {
-        /* start aligned with the path, as amr_sim run does without --heading */
-        hal_cm_set_pose(&g_hal, g_hal.pose.x, g_hal.pose.y, th);
-    }
-    run_insn_t in = {plan_insn, 0, 0, 0, 0, 0, 0, 0};
-    bool ticking = amr_drive_period_passes(&drive) && hal_wait_tick(&g_hal) == AMR_OK;
-    if (ticking) {
-        amr_drive_settle(&drive, &g_mission, g_hal.pose.x, g_hal.pose.y);
-    }
-    while (ticking && amr_drive_under_way(&drive)) {
+    drive.replan_at = a->replan_at;
+    run_insn_t in;
+    memset(&in, 0, sizeof in);
+    hal_cm_set_budget(&g_hal, PERIOD_BUDGET_INSN / INSN_PER_CYCLE);
+    bool ticking = true;
+    do {
         uint64_t s0 = hal_cm_cycles(&g_hal), send0 = g_hal.send_cycles;
         amr_mission_state_t prev = drive.st;
         uint32_t trajs = g_mission.trajs;
+        bool first = !drive.tracked;
         amr_drive_step(&drive, &g_mission);
         uint64_t d = (hal_cm_cycles(&g_hal) - s0) * INSN_PER_CYCLE;
         uint64_t ds = (g_hal.send_cycles - send0) * INSN_PER_CYCLE;
-        if (prev == AMR_MISSION_TRACK && g_mission.trajs != trajs) {
-            in.share_max = d > in.share_max ? d : in.share_max; /* timed and shared: planning */
-            ++in.share_steps;
-        } else if (prev == AMR_MISSION_TRACK && drive.st == AMR_MISSION_TRACK) {
-            in.step_sum += d; /* control steps only: a replan is a plan */
-            in.step_max = d > in.step_max ? d : in.step_max;
-            in.send_sum += ds;
-            in.ctl_max = d - ds > in.ctl_max ? d - ds : in.ctl_max;
-            ++in.steps;
+        count_step(&in, prev, drive.st, g_mission.trajs != trajs, first, d, ds);
+        float th;
+        if (amr_drive_start_heading(&drive, &g_mission, &th)) {
+            /* start aligned with the path, as amr_sim run does without --heading */
+            hal_cm_set_pose(&g_hal, g_hal.pose.x, g_hal.pose.y, th);
         }
-        ticking = hal_wait_tick(&g_hal) == AMR_OK;
+        ticking = amr_drive_period_passes(&drive) && hal_wait_tick(&g_hal) == AMR_OK;
         if (ticking) {
             amr_drive_settle(&drive, &g_mission, g_hal.pose.x, g_hal.pose.y);
         }
-    }
+    } while (ticking && amr_drive_under_way(&drive));
     print_run(a, &drive, &in);
     return drive.st == AMR_MISSION_ARRIVED ? 0 : 2;
 }
 
 int main(void)
 {
-    /* QEMU's command line is the kernel's path and the -append string */
-    static char line[512];
+    /* QEMU's command line is the kernel's path and the -append string
+     * (256 B: the longest the tests give is about 150; RAM is the 64 KiB
+     * part's, nearly all the mission's) */
+    static char line[256];
     fw_args_t a;
     int n = sh_cmdline(line, sizeof line);
     if (n < 0) {
-        return usage("command line missing or longer than 511 bytes", NULL, 0);
+        return usage("command line missing or longer than 255 bytes", NULL, 0);
     }
     int rc = parse_args(line, &a);
     if (rc != 0) {

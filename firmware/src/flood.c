@@ -259,20 +259,23 @@ static amr_err_t walk_back(amr_flood_t *f, const amr_problem_t *prob, pull_t *p,
     return AMR_OK;
 }
 
-amr_err_t amr_flood_plan(amr_flood_t *f, const amr_problem_t *prob, float *path_xy,
-                         uint32_t cap, uint32_t *n)
+amr_err_t amr_flood_begin(amr_flood_t *f, const amr_problem_t *prob, float *path_xy,
+                          uint32_t cap, uint32_t *n)
 {
     if (f == NULL || prob == NULL || prob->map == NULL || path_xy == NULL || n == NULL ||
         cap < 2) {
         return AMR_ERR_ARG;
     }
     *n = 0;
-    const amr_map_t *m = prob->map;
     f->layers = 0;
     f->reached = 0;
     f->checks = 0;
     f->cap_limit = 0;
     f->cap_need = 0;
+    f->hit = 9;
+    f->ng = 0;
+    f->path_xy = path_xy;
+    f->cap = cap;
     amr_planes_setup(&f->g, prob);
     if ((uint64_t)f->g.nv * f->g.wpr > AMR_FLOOD_WORDS) {
         f->cap_limit = AMR_FLOOD_WORDS * 32u;
@@ -300,26 +303,27 @@ amr_err_t amr_flood_plan(amr_flood_t *f, const amr_problem_t *prob, float *path_
         win.k0 = sk < win.k0 ? sk : win.k0;
         win.k1 = sk > win.k1 ? sk : win.k1;
     }
-    /* Wavefront until a goal-side node is reached. */
-    uint32_t layer = 0, hit = 9;
-    for (;;) {
-        for (uint32_t i = 0; i < ng && hit == 9; ++i) {
-            if (code(f, goals[i][0], goals[i][1]) != 0) {
-                hit = i;
-            }
-        }
-        if (hit < 9) {
-            break;
-        }
-        if (step(f, layer, &win) == 0) {
-            return AMR_ERR_NO_PATH; /* the component is exhausted */
-        }
-        ++layer;
-        f->layers = layer;
+    for (uint32_t i = 0; i < ng; ++i) {
+        f->goals[i][0] = (uint16_t)goals[i][0]; /* sides of at most AMR_MAP_MAX_SIDE */
+        f->goals[i][1] = (uint16_t)goals[i][1];
     }
+    f->ng = (uint8_t)ng;
+    f->win[0] = (uint16_t)win.r0;
+    f->win[1] = (uint16_t)win.r1;
+    f->win[2] = (uint16_t)win.k0;
+    f->win[3] = (uint16_t)win.k1;
+    return AMR_MORE;
+}
+
+/* The path walked back from the goal's ring node reached, and checked. */
+static amr_err_t flood_path(amr_flood_t *f, uint32_t *n)
+{
+    const amr_problem_t *prob = f->g.prob;
+    float *path_xy = f->path_xy;
+    const uint32_t cap = f->cap;
     pull_t p = {path_xy, cap, 0, 0, prob->goal[0], prob->goal[1], 0.0f, 0.0f, false};
     pull_keep(&p, prob->goal[0], prob->goal[1]);
-    amr_err_t err = walk_back(f, prob, &p, goals[hit][0], goals[hit][1], layer);
+    amr_err_t err = walk_back(f, prob, &p, f->goals[f->hit][0], f->goals[f->hit][1], f->layers);
     if (err != AMR_OK) {
         return err;
     }
@@ -331,5 +335,52 @@ amr_err_t amr_flood_plan(amr_flood_t *f, const amr_problem_t *prob, float *path_
     }
     amr_polyline_reverse(path_xy, p.n); /* written goal first */
     *n = p.n;
-    return amr_polyline_free(m, path_xy, p.n, prob->clearance) ? AMR_OK : AMR_ERR_STATE;
+    return amr_polyline_free(prob->map, path_xy, p.n, prob->clearance) ? AMR_OK : AMR_ERR_STATE;
+}
+
+amr_err_t amr_flood_step(amr_flood_t *f, uint32_t max_layers, uint32_t *n)
+{
+    if (f == NULL || n == NULL || f->ng == 0) {
+        return AMR_ERR_STATE;
+    }
+    *n = 0;
+    if (f->hit < 9) {
+        amr_err_t err = flood_path(f, n);
+        f->ng = 0; /* done */
+        return err;
+    }
+    /* Wavefront until a goal-side node is reached. */
+    window_t win = {f->win[0], f->win[1], f->win[2], f->win[3]}; /* never empty here */
+    uint32_t layer = f->layers;
+    for (uint32_t made = 0;; ++made) {
+        for (uint32_t i = 0; i < f->ng && f->hit == 9; ++i) {
+            if (code(f, f->goals[i][0], f->goals[i][1]) != 0) {
+                f->hit = (uint8_t)i;
+            }
+        }
+        if (f->hit < 9 || made == max_layers) {
+            break; /* the path in the next step; or more layers */
+        }
+        if (step(f, layer, &win) == 0) {
+            f->ng = 0;
+            return AMR_ERR_NO_PATH; /* the component is exhausted */
+        }
+        ++layer;
+        f->layers = layer;
+    }
+    f->win[0] = (uint16_t)win.r0;
+    f->win[1] = (uint16_t)win.r1;
+    f->win[2] = (uint16_t)win.k0;
+    f->win[3] = (uint16_t)win.k1;
+    return AMR_MORE;
+}
+
+amr_err_t amr_flood_plan(amr_flood_t *f, const amr_problem_t *prob, float *path_xy,
+                         uint32_t cap, uint32_t *n)
+{
+    amr_err_t err = amr_flood_begin(f, prob, path_xy, cap, n);
+    while (err == AMR_MORE) {
+        err = amr_flood_step(f, UINT32_MAX, n);
+    }
+    return err;
 }

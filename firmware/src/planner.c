@@ -233,7 +233,8 @@ enum {
     ST_LINE,     /* 1: the straight line */
     ST_GRID,     /* 2: the full-resolution seeds (host memory) */
     ST_LATTICE,  /* 2: a lattice search at job.shift */
-    ST_FLOOD,    /* 2: the flood */
+    ST_FLOOD,    /* 2: the flood begun (its planes) */
+    ST_FLOOD_RUN, /* 2: its wavefront, AMR_PLAN_FLOOD_LAYERS a step; its path */
     ST_CORRIDOR, /* 3: a corridor round */
     ST_OPT_INIT, /* 4, and paper mode: the optimizer's initial population */
     ST_OPT_ITER, /* an iteration of it */
@@ -329,7 +330,12 @@ static void step_seed(amr_planner_t *pl)
             return; /* the shifted lattice next */
         }
     } else {
-        err = amr_plan_seed_flood(pl, &pl->prob, &j->p, j->out, &j->spread);
+        err = amr_plan_seed_flood(pl, &pl->prob, &j->p, j->out, &j->spread,
+                                  j->stage == ST_FLOOD);
+        if (err == AMR_MORE) {
+            j->stage = ST_FLOOD_RUN;
+            return; /* more of the wavefront, or its path, next */
+        }
     }
     if (err != AMR_OK) {
         answer(j, err);
@@ -454,6 +460,7 @@ static void take_step(amr_planner_t *pl)
     case ST_GRID:
     case ST_LATTICE:
     case ST_FLOOD:
+    case ST_FLOOD_RUN:
         step_seed(pl);
         break;
     case ST_CORRIDOR:

@@ -122,11 +122,11 @@ amr_err_t amr_plan_seed_lattice(amr_planner_t *pl, const amr_problem_t *prob, pa
     return AMR_OK;
 }
 
-/* Stage 2 in built-in memory, the last step: the flood, which is
- * complete, as a second seed and as the proof when the lattice (the
+/* Stage 2 in built-in memory, the flood's answer (n points in p->cand):
+ * it is complete, a second seed, and the proof when the lattice (the
  * shorter of its two shifts, after string pulling) lost the path. */
-amr_err_t amr_plan_seed_flood(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
-                            amr_plan_result_t *out, float *spread)
+static amr_err_t flood_answer(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
+                              amr_plan_result_t *out, float *spread, amr_err_t err, uint32_t n)
 {
     const amr_map_t *m = prob->map;
     uint32_t checks = 0;
@@ -134,9 +134,6 @@ amr_err_t amr_plan_seed_flood(amr_planner_t *pl, const amr_problem_t *prob, path
     if (lattice) {
         out->seed_kind = AMR_SEED_LATTICE;
     }
-    uint32_t n = 0;
-    amr_err_t err = amr_flood_plan(&pl->ws.flood, prob, p->cand, p->cap, &n);
-    out->search_checks += pl->ws.flood.checks;
     if (err == AMR_OK) {
         if (amr_plan_offer(prob, p, amr_path_shortcut(prob, p->cand, n), &checks) && !lattice) {
             out->seed_kind = AMR_SEED_FLOOD;
@@ -159,6 +156,19 @@ amr_err_t amr_plan_seed_flood(amr_planner_t *pl, const amr_problem_t *prob, path
     }
     out->seed_length = amr_polyline_length(p->best, p->n_best);
     return AMR_OK;
+}
+
+amr_err_t amr_plan_seed_flood(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
+                              amr_plan_result_t *out, float *spread, bool begin)
+{
+    uint32_t n = 0;
+    amr_err_t err = begin ? amr_flood_begin(&pl->ws.flood, prob, p->cand, p->cap, &n)
+                          : amr_flood_step(&pl->ws.flood, AMR_PLAN_FLOOD_LAYERS, &n);
+    if (err == AMR_MORE) {
+        return err;
+    }
+    out->search_checks += pl->ws.flood.checks;
+    return flood_answer(pl, prob, p, out, spread, err, n);
 }
 
 /* Whether stage 2 runs on the full-resolution grid (host memory). */

@@ -23,11 +23,13 @@ amr_err_t amr_plan_seed_grid(amr_grid_ws_t *grid, const amr_problem_t *prob, pat
                              amr_plan_result_t *out);
 
 /* Stage 2 in built-in memory: one lattice search, at shift (*next: the
- * shift after it, the block side when none); then the flood. */
+ * shift after it, the block side when none); then the flood: begun (the
+ * planes built), then AMR_PLAN_FLOOD_LAYERS wavefront steps a call, then
+ * the walk back (AMR_MORE until the answer). */
 amr_err_t amr_plan_seed_lattice(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
                                 amr_plan_result_t *out, uint16_t shift, uint16_t *next);
 amr_err_t amr_plan_seed_flood(amr_planner_t *pl, const amr_problem_t *prob, paths_t *p,
-                              amr_plan_result_t *out, float *spread);
+                              amr_plan_result_t *out, float *spread, bool begin);
 
 /* Whether stage 2 runs on the full-resolution grid (host memory). */
 bool amr_plan_seed_on_grid(const amr_planner_t *pl, const amr_map_t *m);

@@ -96,6 +96,10 @@
 #ifndef AMR_PLAN_STAGE_UNITS
 #define AMR_PLAN_STAGE_UNITS 500u
 #endif
+/* Wavefront steps of the flood (amr/flood.h) a planner step makes. */
+#ifndef AMR_PLAN_FLOOD_LAYERS
+#define AMR_PLAN_FLOOD_LAYERS 64u
+#endif
 #ifndef AMR_MISSION_PLAN_UNITS
 #define AMR_MISSION_PLAN_UNITS 500u
 #endif
@@ -272,6 +276,9 @@
 #endif
 #if AMR_PLAN_STAGE_UNITS < 1 || AMR_PLAN_STAGE_UNITS > 1000000
 #error "AMR_PLAN_STAGE_UNITS must be in [1, 1000000]"
+#endif
+#if AMR_PLAN_FLOOD_LAYERS < 1 || AMR_PLAN_FLOOD_LAYERS > 1000000
+#error "AMR_PLAN_FLOOD_LAYERS must be in [1, 1000000]"
 #endif
 #if AMR_MISSION_PLAN_UNITS > 100000000
 #error "AMR_MISSION_PLAN_UNITS must be in [0, 100000000] (0: the whole plan in one period)"

@@ -43,6 +43,13 @@ typedef struct {
     uint32_t reached;     /* nodes reached */
     uint32_t checks;      /* exact point and segment checks */
     uint32_t cap_limit, cap_need; /* after AMR_ERR_CAPACITY */
+    /* a flood in progress (amr_flood_begin, amr_flood_step) */
+    float *path_xy;
+    uint32_t cap;
+    uint16_t goals[9][2]; /* the goal's ring */
+    uint16_t win[4];      /* the last layer's window: rows r0..r1, words k0..k1 */
+    uint8_t ng;
+    uint8_t hit;          /* the ring's node reached (9: none yet) */
 } amr_flood_t;
 
 /* A path from prob->start to prob->goal through the resolution graph, when
@@ -60,5 +67,15 @@ typedef struct {
  * Start and goal must be point-free at c (the caller checks). */
 amr_err_t amr_flood_plan(amr_flood_t *f, const amr_problem_t *prob, float *path_xy,
                          uint32_t cap, uint32_t *n);
+
+/* The same in slices: amr_flood_begin builds the planes and seeds the
+ * start's ring (AMR_MORE, or an answer of amr_flood_plan's at once); each
+ * amr_flood_step makes at most max_layers wavefront steps, and once the
+ * goal's ring is reached the next one walks the path back and gives
+ * amr_flood_plan's answer (*n, the path in path_xy). prob, path_xy are the
+ * caller's until then. */
+amr_err_t amr_flood_begin(amr_flood_t *f, const amr_problem_t *prob, float *path_xy,
+                          uint32_t cap, uint32_t *n);
+amr_err_t amr_flood_step(amr_flood_t *f, uint32_t max_layers, uint32_t *n);
 
 #endif

@@ -64,6 +64,25 @@ amr_err_t hal_cm_init(hal_ctx_t *ctx, float x, float y, float theta, float L, fl
     return AMR_OK;
 }
 
+void hal_cm_set_budget(hal_ctx_t *ctx, uint32_t cycles)
+{
+    ctx->budget_cycles = cycles;
+    ctx->budget_overruns = 0u;
+    ctx->work_max = 0u;
+    ctx->work_start = hal_cm_cycles(ctx);
+}
+
+/* The work of the period now ending, against the budget. */
+static void period_work(hal_ctx_t *ctx)
+{
+    uint64_t d = hal_cm_cycles(ctx) - ctx->work_start;
+    uint32_t w = d > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)d;
+    ctx->work_max = w > ctx->work_max ? w : ctx->work_max;
+    if (ctx->budget_cycles > 0u && w > ctx->budget_cycles) {
+        ctx->budget_overruns++;
+    }
+}
+
 void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta)
 {
     hal_plant_place(&ctx->pose, x, y, theta);
@@ -133,6 +152,7 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
      * before the WFI, which would then sleep a whole period more); it is
      * taken when interrupts are unmasked again. The counts are compared
      * by their difference, which stays right when they wrap. */
+    period_work(ctx);
     uint32_t primask;
     __asm__ volatile("mrs %0, primask" : "=r"(primask));
     if (primask != 0u) {
@@ -154,6 +174,7 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
         ctx->overruns++;
         plant_period(ctx);
     }
+    ctx->work_start = hal_cm_cycles(ctx); /* the next period's work begins */
     return AMR_OK;
 }
 

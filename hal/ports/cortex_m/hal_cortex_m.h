@@ -33,6 +33,12 @@ struct hal_ctx {
     uint32_t ticks;           /* periods the plant has run */
     uint32_t max_ticks;       /* hal_wait_tick refuses beyond this */
     uint32_t overruns;        /* periods the firmware missed (plant caught up) */
+    /* each period's work against a budget (hal_cm_set_budget): the cycles
+     * from the end of one hal_wait_tick to the start of the next */
+    uint32_t budget_cycles;   /* 0: no budget */
+    uint32_t budget_overruns; /* periods whose work took more than budget_cycles */
+    uint32_t work_max;        /* cycles of the longest period's work */
+    uint64_t work_start;      /* when the period's work began */
     /* telemetry (each frame streamed to the UART as it is made: no buffer) */
     uint32_t frames_sent;
     uint32_t bytes_sent;
@@ -44,6 +50,14 @@ struct hal_ctx {
 /* Starts SysTick at Ts and the UART; places the simulated robot. */
 amr_err_t hal_cm_init(hal_ctx_t *ctx, float x, float y, float theta, float L, float ts,
                       uint32_t max_ticks);
+
+/* From now on, counts the periods whose work (from the end of one
+ * hal_wait_tick to the start of the next: the firmware's step and the
+ * application's own) takes more than cycles (budget_overruns) and keeps
+ * the longest (work_max). A real part at 168 MHz has 168 MHz x Ts per
+ * period, fewer than the emulated board's SysTick period: this budget is
+ * that part's, counted on the emulated clock. */
+void hal_cm_set_budget(hal_ctx_t *ctx, uint32_t cycles);
 
 /* Moves the simulated robot (to start aligned with a path). */
 void hal_cm_set_pose(hal_ctx_t *ctx, float x, float y, float theta);
