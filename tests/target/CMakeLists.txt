@@ -30,6 +30,14 @@ amr_target_test(target_plan_flood_fallback plan map=fallback_maze clearance=0 ex
 amr_target_test(target_plan_not_connected plan map=fallback_maze clearance=0 goal=2.15,3.15
                 expect_proof=not_connected)
 amr_target_test(target_run_case_a run algo=hfamcpso seed=1)
+# Planning in slices (issue 15 item 6): a replan asked for at step 40 of
+# Case A, planned in slices while the robot holds, no period over 168 MHz x
+# Ts; plans in slices on the target equal the host's one-shot plans.
+amr_target_test(target_run_case_a_replan run algo=hfamcpso seed=1 replan_at=40)
+amr_target_test(target_plan_case_a_sliced plan algo=hfamcpso seed=1 slice=1)
+amr_target_test(target_plan_case_a_paper_sliced plan algo=mcpso seed=3 paper=1 slice=120)
+amr_target_test(target_plan_ga_sliced plan algo=ga seed=2 slice=77)
+amr_target_test(target_plan_warehouse_256_sliced plan map=warehouse_256 algo=hfamcpso seed=1 slice=1)
 amr_target_test(target_run_warehouse_256 run map=warehouse_256 algo=hfamcpso seed=1 --pipe)
 amr_target_test(target_bad_command_lines errors)
 amr_target_test(target_no_heap noheap)

@@ -114,6 +114,11 @@ def host_args(mapname: str, kv: dict[str, str]) -> list[str]:
             a += [f"--{k}", kv[k]]
     if kv.get("paper") == "1":
         a.append("--paper")
+    # run: the mission's knobs (plan: slice=N plans in slices on the
+    # target only, and must give the host's one-shot plan bit for bit)
+    for k in ("plan_units", "replan_at"):
+        if k in kv:
+            a += ["--" + k.replace("_", "-"), kv[k]]
     return a
 
 
@@ -166,6 +171,10 @@ def check_plan(args: argparse.Namespace, fw: str) -> int:
     hpath = [(f32_bits(x), f32_bits(y)) for x, y in hj["waypoints"]]
     if tpath != hpath:
         return fail(f"path differs:\n target {tpath}\n host   {hpath}")
+    if "slice" in kv:
+        print("target: " + lines.get("slices", "(no slices line)"))
+        if "slices" not in lines:
+            return fail("plan slice=N printed no slices line")
     print(f"PASS: {len(tpath)} path points bit-identical; {int(t['insn']):,} instructions on the target")
     return 0
 
@@ -278,8 +287,12 @@ def check_run(args: argparse.Namespace, fw: str) -> int:
     for i, (a, b) in enumerate(zip(tm, hm)):
         if a != b:
             return fail(f"message {i} differs: target {a[0]}, host {b[0]}")
+    # planning in slices keeps the period: no step beyond 168 MHz x Ts
+    # (plan_units=0 plans in one period, and may overrun)
+    if kv.get("plan_units") != "0" and int(t.get("budget_overruns", "0")) != 0:
+        return fail(f"{t['budget_overruns']} periods overran 168 MHz x Ts: {lines.get('insn', '')}")
     print(f"PASS: {len(tm)} telemetry messages identical (utime aside); {t['ticks']} ticks, "
-          f"state {t['state']}")
+          f"state {t['state']}, {t.get('budget_overruns')} periods over 168 MHz x Ts")
     return 0
 
 

@@ -147,6 +147,7 @@ amr_err_t hal_wait_tick(hal_ctx_t *ctx)
 
 amr_err_t hal_motors_set(hal_ctx_t *ctx, const hal_wheel_cmd_t *cmd)
 {
+    ctx->motor_calls++;
     if (hal_plant_check_cmd(cmd) != AMR_OK) {
         return AMR_ERR_ARG;
     }
@@ -174,6 +175,7 @@ amr_err_t hal_motors_set(hal_ctx_t *ctx, const hal_wheel_cmd_t *cmd)
  * are discarded. */
 void hal_motors_stop(hal_ctx_t *ctx)
 {
+    ctx->motor_calls++;
     hal_plant_stop(&ctx->cmd, &ctx->cmd_valid);
     ctx->queue_n = 0;
 }

@@ -77,6 +77,7 @@ struct hal_ctx {
     /* counters */
     uint32_t cmds_dropped;
     uint32_t watchdog_trips;  /* times the watchdog stopped the motors */
+    uint32_t motor_calls;     /* hal_motors_set and hal_motors_stop calls: commands given */
     /* fleet and map updates (hal_peers_get, hal_map_updated; docs/fleet.md) */
     hal_peer_t peers[HAL_MAX_PEERS]; /* latest STATE of each other robot */
     uint32_t n_peers;
