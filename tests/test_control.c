@@ -650,6 +650,17 @@ START_TEST(in_flight_poses_straight_analytic)
 }
 END_TEST
 
+/* The mission plans in slices, a period each, holding the motors
+ * (docs/architecture.md, "Planning in slices"): the periods pass until it
+ * leaves PLAN; the state it leaves it for. */
+static amr_mission_state_t plan_through(hal_ctx_t *hal, amr_mission_state_t st)
+{
+    for (int k = 0; k < 200 && st == AMR_MISSION_PLAN && hal_wait_tick(hal) == AMR_OK; ++k) {
+        st = amr_mission_step(&g_m);
+    }
+    return st;
+}
+
 /* The whole mission on the host port: a wall between start and goal. */
 START_TEST(mission_arrives_on_host_plant)
 {
@@ -664,7 +675,9 @@ START_TEST(mission_arrives_on_host_plant)
     ck_assert_int_eq(amr_mission_init(&g_m, &hal, &cfg), AMR_OK);
     ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_IDLE);
     ck_assert_int_eq(amr_mission_set_goal(&g_m, 8.0f, 2.0f), AMR_OK);
-    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_TRACK);
+    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_PLAN); /* the first slice */
+    ck_assert_int_eq(amr_mission_set_goal(&g_m, 8.0f, 2.0f), AMR_ERR_STATE);
+    ck_assert_int_eq(plan_through(&hal, AMR_MISSION_PLAN), AMR_MISSION_TRACK);
     ck_assert_int_eq(amr_mission_set_goal(&g_m, 8.0f, 2.0f), AMR_ERR_STATE);
     amr_mission_state_t st = AMR_MISSION_TRACK;
     float px = hal.pose.x, py = hal.pose.y, max_ct = 0.0f;
@@ -702,7 +715,7 @@ START_TEST(mission_unreachable_goal_faults)
     amr_mission_config_default(&cfg, &m);
     amr_mission_init(&g_m, &hal, &cfg);
     amr_mission_set_goal(&g_m, 8.0f, 2.0f);
-    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_FAULT);
+    ck_assert_int_eq(plan_through(&hal, amr_mission_step(&g_m)), AMR_MISSION_FAULT);
     ck_assert_int_eq(g_m.fault, AMR_ERR_NO_PATH);
     ck_assert_str_eq(amr_mission_state_name(g_m.state), "fault");
 }

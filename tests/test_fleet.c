@@ -225,6 +225,17 @@ static void start_across(amr_map_t *m, hal_ctx_t *hal, int32_t max_replans)
     ck_assert_int_eq(amr_mission_set_goal(&g_m, 9.0f, 2.5f), AMR_OK);
 }
 
+/* The mission plans in slices, a period each, holding the motors
+ * (docs/architecture.md, "Planning in slices"): the periods pass until it
+ * leaves PLAN; the state it leaves it for. */
+static amr_mission_state_t plan_through(hal_ctx_t *hal, amr_mission_state_t st)
+{
+    for (int k = 0; k < 200 && st == AMR_MISSION_PLAN && hal_wait_tick(hal) == AMR_OK; ++k) {
+        st = amr_mission_step(&g_m);
+    }
+    return st;
+}
+
 /* The mission on the host port: a wall appears across its path; the HAL
  * says so once, the mission replans from where it is and arrives. */
 START_TEST(mission_replans_when_the_map_changes)
@@ -234,7 +245,7 @@ START_TEST(mission_replans_when_the_map_changes)
     static hal_ctx_t hal;
     start_across(&m, &hal, -1);
     ck_assert(!hal_map_updated(&hal));
-    amr_mission_state_t st = amr_mission_step(&g_m);
+    amr_mission_state_t st = plan_through(&hal, amr_mission_step(&g_m));
     for (int k = 0; k < 10 && st == AMR_MISSION_TRACK; ++k) {
         hal_wait_tick(&hal);
         st = amr_mission_step(&g_m);
@@ -276,7 +287,7 @@ START_TEST(mission_gives_up_after_max_replans)
         empty_map(&m);
         static hal_ctx_t hal;
         start_across(&m, &hal, (int32_t)max);
-        ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_TRACK);
+        ck_assert_int_eq(plan_through(&hal, amr_mission_step(&g_m)), AMR_MISSION_TRACK);
         for (uint32_t wall = 0; wall <= max; ++wall) {
             for (int k = 0; k < 10; ++k) {
                 hal_wait_tick(&hal);
@@ -292,8 +303,7 @@ START_TEST(mission_gives_up_after_max_replans)
             ck_assert_uint_eq(g_m.blocked_replans, wall + 1u);
             if (wall < max) {
                 ck_assert_int_eq(st, AMR_MISSION_PLAN);
-                hal_wait_tick(&hal);
-                ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_TRACK); /* round it */
+                ck_assert_int_eq(plan_through(&hal, st), AMR_MISSION_TRACK); /* round it */
                 ck_assert_uint_eq(g_m.replans, wall + 1u);
             } else {
                 ck_assert_int_eq(st, AMR_MISSION_FAULT);
