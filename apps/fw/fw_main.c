@@ -491,14 +491,15 @@ typedef struct {
     uint32_t steps, share_steps, plan_steps;
 } run_insn_t;
 
-/* One step's d instructions (ds of them telemetry) into in: prev and st
- * the states before and after, traj whether it built or shared a
- * reference, first whether the first plan was still under way. */
-static void count_step(run_insn_t *in, amr_mission_state_t prev, amr_mission_state_t st,
-                       bool traj, bool first, uint64_t d, uint64_t ds)
+/* One step's d instructions (ds of them telemetry) into in: planned
+ * whether it was a period of PLAN (a slice), prev and st the drive's
+ * states before and after, traj whether it built or shared a reference,
+ * first whether the first plan was still under way. */
+static void count_step(run_insn_t *in, bool planned, amr_mission_state_t prev,
+                       amr_mission_state_t st, bool traj, bool first, uint64_t d, uint64_t ds)
 {
     in->longest = d > in->longest ? d : in->longest;
-    if (prev == AMR_MISSION_PLAN) {
+    if (planned) {
         in->plan += first ? d : 0u;
         in->plan_max = d > in->plan_max ? d : in->plan_max;
         ++in->plan_steps;
@@ -597,12 +598,13 @@ static int do_run(const fw_args_t *a)
     do {
         uint64_t s0 = hal_cm_cycles(&g_hal), send0 = g_hal.send_cycles;
         amr_mission_state_t prev = drive.st;
-        uint32_t trajs = g_mission.trajs;
+        uint32_t trajs = g_mission.trajs, planning = g_mission.plan_periods;
         bool first = !drive.tracked;
         amr_drive_step(&drive, &g_mission);
         uint64_t d = (hal_cm_cycles(&g_hal) - s0) * INSN_PER_CYCLE;
         uint64_t ds = (g_hal.send_cycles - send0) * INSN_PER_CYCLE;
-        count_step(&in, prev, drive.st, g_mission.trajs != trajs, first, d, ds);
+        count_step(&in, g_mission.plan_periods != planning, prev, drive.st,
+                   g_mission.trajs != trajs, first, d, ds);
         float th;
         if (amr_drive_start_heading(&drive, &g_mission, &th)) {
             /* start aligned with the path, as amr_sim run does without --heading */

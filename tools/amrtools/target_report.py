@@ -12,7 +12,12 @@ Measured, not estimated:
   ``qemu-system-arm -icount shift=0`` (one instruction per nanosecond of
   emulated time, 40 per cycle of the 25 MHz clock), for Case A with each
   optimizer (default pipeline and paper mode) and for the 256 x 256
-  budget map.
+  budget map;
+* the period kept while planning (issue 15 item 6): every period of a
+  mission, planning slices included, against 168 MHz x Ts, on Case A with
+  a replan (asked for at step 40, ``replan_at=40``), the port counting the
+  periods over it; the same run planning in one period for contrast; the
+  longest slice of sliced plans.
 
 Exit status: 0 written (whether or not every budget is met: the report
 says), 1 an image is missing or QEMU failed.
@@ -34,6 +39,24 @@ PLAN_BUDGET = 150_000_000
 STEP_BUDGET = 5_000
 PERIOD_BUDGET = 33_600_000  # 168 MHz x Ts (0.2 s): what one period allows
 ALGOS = ("pso", "cpso", "mcpso", "fa", "hfamcpso")
+# Missions measured period by period (planning slices included) against
+# PERIOD_BUDGET; the first is the summary's: Case A with a replan.
+PERIOD_RUNS = (
+    ("case_a, replan asked for at step 40", "map=case_a algo=hfamcpso seed=1 replan_at=40"),
+    ("case_a", "map=case_a algo=hfamcpso seed=1"),
+    ("warehouse_256", "map=warehouse_256 algo=hfamcpso seed=1"),
+    ("case_a, replan at step 40, plan in one period (plan_units=0)",
+     "map=case_a algo=hfamcpso seed=1 replan_at=40 plan_units=0"),
+)
+# Plans in slices of the mission's budget (500 units): the longest slice.
+SLICED_PLANS = (
+    ("case_a, default pipeline", "map=case_a algo=hfamcpso seed=1 slice=500"),
+    ("case_a, HFAMCPSO paper mode", "map=case_a algo=hfamcpso seed=1 paper=1 slice=500"),
+    ("case_a, FA paper mode", "map=case_a algo=fa seed=1 paper=1 slice=500"),
+    ("case_a, GA polished", "map=case_a algo=ga seed=2 slice=500"),
+    ("warehouse_256, default pipeline", "map=warehouse_256 algo=hfamcpso seed=1 slice=500"),
+    ("fallback_maze (the flood)", "map=fallback_maze clearance=0 slice=500"),
+)
 
 
 def nm_symbols(nm: str, elf: str) -> dict[str, tuple[int, int, str]]:
@@ -84,7 +107,7 @@ def qemu_run(qemu: str, elf: str, fw_args: str, timeout: float) -> dict[str, dic
     # QEMU writes the semihosting console to stderr
     for ln in (p.stdout + p.stderr).splitlines():
         parts = ln.split()
-        if parts and parts[0] in ("plan", "run", "insn", "budget"):
+        if parts and parts[0] in ("plan", "run", "insn", "budget", "slices"):
             lines[parts[0]] = dict(t.split("=", 1) for t in parts[1:] if "=" in t)
     if "budget" not in lines or p.returncode not in (0, 2):
         raise RuntimeError(f"'{fw_args}': exit {p.returncode}: {p.stdout}{p.stderr}")
@@ -143,12 +166,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         runs = {m: qemu_run(args.qemu, elf, f"run map={m} algo=hfamcpso seed=1", args.timeout)
                 for m in ("case_a", "warehouse_256")}
         run = runs["case_a"]
+        period_runs = {label: qemu_run(args.qemu, elf, f"run {fa}", args.timeout)
+                       for label, fa in PERIOD_RUNS}
+        sliced = [(label, qemu_run(args.qemu, elf, f"plan {fa}", args.timeout))
+                  for label, fa in SLICED_PLANS]
         stack_hw = max([stack_hw] + [int(r["budget"]["stack_used"]) for r in runs.values()])
     except (RuntimeError, subprocess.SubprocessError, KeyError, OSError) as exc:
         print(f"target_report: {exc}", file=sys.stderr)
         return 1
     ins = run["insn"]
     q = sizes["mps2-an386 (QEMU)"]
+    rp_label = PERIOD_RUNS[0][0]
+    rp = period_runs[rp_label]
+    one = period_runs[PERIOD_RUNS[-1][0]]
     hf_paper = next(p for p in plans if p[0] == "case_a" and p[1] == "hfamcpso (paper mode)")
     hf_default = next(p for p in plans if p[0] == "case_a" and p[1] == "hfamcpso")
     wh_default = next(p for p in plans if p[0] == "warehouse_256" and p[1] == "hfamcpso")
@@ -174,6 +204,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"| control step on Case A, mean / max over {ins['control_steps']} steps | 5,000 | {int(ins['control_mean']):,} / {int(ins['control_max']):,} | {mark(int(ins['control_max']) <= STEP_BUDGET)} |",
         f"| a tracking step that timed the reference and shared it (TRAJ), max over {ins['share_steps']} | 168 MHz x Ts = 33.6 M | {int(ins['share_max']):,} | {mark(int(ins['share_max']) <= PERIOD_BUDGET)} |",
         f"| the same step with its telemetry framed (CRC-16) and written to the UART | 5,000 | {int(ins['step_mean']):,} / {int(ins['step_max']):,} | {mark(int(ins['step_max']) <= STEP_BUDGET)} |",
+        f"| longest step of a Case A run with a replan ({rp['run']['replans']} replan, {rp['insn']['plan_steps']} planning periods, every period counted) | 168 MHz x Ts = 33.6 M | {fmt(int(rp['insn']['longest']))} | {mark(int(rp['insn']['longest']) <= PERIOD_BUDGET)} |",
+        f"| periods of that run over 168 MHz x Ts (the port's count) | 0 | {rp['run']['budget_overruns']} | {mark(int(rp['run']['budget_overruns']) == 0)} |",
+        "",
+        "The period is kept while planning: the mission plans in slices of its budget of work units",
+        "(`amr_mission_config_t.plan_units`, 500 by default; docs/architecture.md, \"Planning in",
+        "slices\"), one slice a period while it holds the motors, so no step of the run comes near",
+        f"168 MHz x Ts. The same run planning in one period (`plan_units=0`) takes {fmt(int(one['insn']['longest']))} in its longest",
+        f"step and overruns {one['run']['budget_overruns']} of its {one['insn']['plan_steps']} planning periods.",
         "",
         "The control step is one `amr_mission_step` while tracking: pose, reference, drift and peer",
         "checks, the tracker and the inverse dynamic model (Eqs. 23-30), the wheel command, and the",
@@ -212,12 +250,32 @@ def main(argv: Sequence[str] | None = None) -> int:
         L.append(f"| {m} | {rr['run']['state']} | {rr['run']['ticks']} | {fmt(int(i['plan']))} | "
                  f"{int(i['control_mean']):,} / {int(i['control_max']):,} | "
                  f"{int(i['step_mean']):,} / {int(i['step_max']):,} |")
+    L += ["", "## The period while planning (168 MHz x Ts = 33.6 M instructions)", "",
+          "Each mission below measured period by period on the emulated board: every step, the planning",
+          "slices included (`longest`), and the port's whole period of work (the step and the",
+          "application's own measuring, `period_work_max`); `over budget`: the periods the port",
+          "counted beyond 168 MHz x Ts (`hal_cm_set_budget`).", "",
+          "| run | state | periods | replans | planning periods | longest planning slice | longest step | longest period's work | over budget |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for label, rr in period_runs.items():
+        i = rr["insn"]
+        L.append(f"| {label} | {rr['run']['state']} | {rr['run']['ticks']} | {rr['run']['replans']} | "
+                 f"{i['plan_steps']} | {fmt(int(i['plan_max']))} | {fmt(int(i['longest']))} | "
+                 f"{fmt(int(i['period_work_max']))} | {rr['run']['budget_overruns']} |")
+    L += ["", "Plans in slices of 500 work units (`plan ... slice=500`: the plan is `amr_plan`'s, bit for",
+          "bit; the target tests check it against the host's):", "",
+          "| plan | slices | whole plan | longest slice | its units |", "|---|---|---|---|---|"]
+    for label, rr in sliced:
+        sl = rr["slices"]
+        L.append(f"| {label} | {sl['count']} | {fmt(int(rr['plan']['insn']))} | {fmt(int(sl['insn_max']))} | "
+                 f"{sl['units_max']} |")
     r = run["run"]
     L += ["", "## The mission on the board", "",
           f"Case A, HFAMCPSO seed 1, planned and driven on the emulated board: state `{r['state']}` after",
           f"{r['ticks']} periods, {r['frames']} telemetry frames ({int(r['uart_bytes']):,} bytes) on the UART, "
           f"{r['overruns']} overrun periods.",
-          f"The plan inside the mission (clearance + tracking margin) took {fmt(int(ins['plan']))} instructions.",
+          f"The plan inside the mission (clearance + tracking margin) took {fmt(int(ins['plan']))} instructions in",
+          f"{ins['plan_steps']} periods, the longest {fmt(int(ins['plan_max']))}.",
           "`ctest --preset cortex-m4 -L target` checks that this run's telemetry equals the host's message",
           "for message.", ""]
     with open(args.out, "w", encoding="utf-8") as f:
