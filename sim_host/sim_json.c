@@ -28,6 +28,7 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "plan_ms", jreal(r->plan_ms));
     jset(o, "replans", json_integer(m->replans));
     jset(o, "blocked_replans", json_integer(m->blocked_replans));
+    jset(o, "planning_periods", json_integer(m->plan_periods));
     jset(o, "peer_holds", json_integer(m->peer_holds));
     jset(o, "peer_reports_rejected", json_integer(m->peers.rejected));
     jset(o, "peer_stale_periods", json_integer(m->peers.stale_periods));

@@ -47,14 +47,24 @@ def test_plan_with_the_margin_is_the_path_run_drives(amr_sim, planned):
 
 def test_run_path_drives_what_a_plain_run_drives(amr_sim, planned):
     _, path = planned
-    plain = json.loads(sim(amr_sim, "run", *CASE_A, "--lcm-url", "none").stdout)
+    # planning in one period (--plan-units 0), as a given path takes one
+    plain = json.loads(sim(amr_sim, "run", *CASE_A, "--plan-units", "0", "--lcm-url", "none").stdout)
     p = sim(amr_sim, "run", "--map", MAP, "--path", path, "--lcm-url", "none")
     assert p.returncode == 0, p.stderr
     given = json.loads(p.stdout)
     assert given["path"] == path and plain["path"] is None
-    for k in ("waypoints", "final_pose", "duration_s", "driven_length", "planned_length",
-              "max_cross_track", "max_angular_acceleration", "limit_violations"):
+    assert given["planning_periods"] == plain["planning_periods"] == 1
+    keys = ("waypoints", "final_pose", "duration_s", "driven_length", "planned_length",
+            "max_cross_track", "max_angular_acceleration", "limit_violations")
+    for k in keys:
         assert given[k] == plain[k], k
+    # planning in slices (the default): the same drive, later by the periods it planned
+    sliced = json.loads(sim(amr_sim, "run", *CASE_A, "--lcm-url", "none").stdout)
+    assert sliced["planning_periods"] > 1
+    for k in keys:
+        if k != "duration_s":
+            assert sliced[k] == plain[k], k
+    assert sliced["ticks"] - plain["ticks"] == sliced["planning_periods"] - 1
     # --start and --goal, when given, are the path's ends
     same = sim(amr_sim, "run", *CASE_A, "--path", path, "--lcm-url", "none")
     assert same.returncode == 0 and json.loads(same.stdout)["final_pose"] == plain["final_pose"]
