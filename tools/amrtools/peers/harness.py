@@ -41,7 +41,7 @@ def lib_sources() -> list[str]:
     """Absolute paths of the library's C sources."""
     fw = os.path.join(REPO, "firmware", "src")
     core = sorted(os.path.join(fw, f) for f in os.listdir(fw)  # not the mission layer (hal.h)
-                  if f.endswith(".c") and f not in ("mission.c", "mission_config.c", "mission_telemetry.c", "mission_schedule.c", "mission_path.c", "robot_model.c", "drive.c",
+                  if f.endswith(".c") and f not in ("mission.c", "mission_config.c", "mission_telemetry.c", "mission_schedule.c", "mission_path.c", "mission_plan.c", "robot_model.c", "drive.c",
                                                      "peers.c", "aside.c"))
     return core + [os.path.join(REPO, s) for s in LIB_HOST_SOURCES]
 # The C flags of amr_core (CMakeLists.txt, amr_strict; host-release -O2).
