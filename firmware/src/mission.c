@@ -87,6 +87,8 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->sched_failures = 0;
     m->sched_waits = 0;
     m->plan_phase = AMR_MISSION_PLAN_NONE;
+    m->t = 0.0f; /* STATE's t_ref while the first plan is in progress */
+    m->t_total = 0.0f;
     m->plan_periods = 0;
     m->plan_restarts = 0;
     amr_plan_cancel(&m->planner);

@@ -22,6 +22,7 @@ amr_err_t amr_planner_attach(amr_planner_t *pl, const amr_planner_ext_t *ext)
     if (pl == NULL) {
         return AMR_ERR_ARG;
     }
+    pl->job.stage = 0; /* abandons a plan in progress: its memory may change */
     if (ext == NULL) {
         memset(&pl->ext, 0, sizeof pl->ext);
         return AMR_OK;

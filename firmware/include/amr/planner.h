@@ -191,7 +191,8 @@ typedef struct {
     amr_plan_job_t job;          /* the plan in progress (amr_plan_step) */
 } amr_planner_t;
 
-/* Gives the planner host memory (copied; the arrays stay the caller's).
+/* Gives the planner host memory (copied; the arrays stay the caller's);
+ * a plan in progress is abandoned.
  * NULL ext, or a zeroed one, returns to built-in memory only. AMR_ERR_ARG
  * when path_cap > 0 but a path array is missing, or path_cap < 2. */
 amr_err_t amr_planner_attach(amr_planner_t *pl, const amr_planner_ext_t *ext);
