@@ -14,15 +14,14 @@ void sim_motion_init(sim_motion_t *mm, const amr_traj_limits_t *lim, float wheel
     memset(mm, 0, sizeof *mm);
     mm->v_max = lim->v_max;
     mm->a_max = lim->a_max;
-    mm->w_max = 2.0f * lim->wheel_max / lim->L;
+    mm->w_max = lim->w_max;
     mm->alpha_max = lim->alpha_max;
     mm->wheel_max = lim->wheel_max;
     mm->wheel_hw_max = wheel_hw_max;
     mm->ts = lim->ts;
     mm->force_max = robot->M * lim->a_max;                                    /* Eq. 27 */
     mm->torque_max = robot->I * lim->alpha_max;                               /* Eq. 28 */
-    mm->wheel_torque_max =
-        (robot->r * mm->force_max + 2.0f * robot->r / robot->L * mm->torque_max) / 2.0f; /* Eq. 29 */
+    mm->wheel_torque_max = lim->torque_max; /* the robot's, each wheel (Eqs. 29-30) */
 }
 
 void sim_motion_add(sim_motion_t *mm, const amr_wheel_cmd_t *c)
@@ -43,7 +42,8 @@ void sim_motion_add(sim_motion_t *mm, const amr_wheel_cmd_t *c)
         mm->reversals++;
     }
     if (over(c->v, mm->v_max) || over(acc, mm->a_max) || over(c->w, mm->w_max) ||
-        over(alpha, mm->alpha_max) || over(c->v_r, mm->wheel_max) || over(c->v_l, mm->wheel_max)) {
+        over(alpha, mm->alpha_max) || over(c->v_r, mm->wheel_max) || over(c->v_l, mm->wheel_max) ||
+        over(tau, mm->wheel_torque_max)) {
         mm->violations++;
     }
     mm->periods++;

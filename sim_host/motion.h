@@ -16,17 +16,17 @@
  *                        turning backwards
  *   limit violation      a period in which any of |v| > v_max,
  *                        |a| > a_max, |w| > w_max, |dw/dt| > alpha_max,
- *                        max(|v_r|, |v_l|) > wheel_max by more than
+ *                        max(|v_r|, |v_l|) > wheel_max, or a wheel's torque
+ *                        (Eqs. 29-30) > wheel_torque_max, by more than
  *                        SIM_MOTION_TOL of the limit; the limits are the
- *                        mission's (amr_mission_t.cfg.limits, after
- *                        amr_mission_init lowered them to the motors'
- *                        reserve), w_max = 2 wheel_max / L, the turn rate
- *                        at which a wheel reaches wheel_max in place.
+ *                        mission's (amr_mission_t.cfg.limits, the robot
+ *                        model's, after amr_mission_init lowered the wheel
+ *                        speed to the motors' reserve): w_max its w_max,
+ *                        wheel_torque_max its torque_max.
  * The summary's limits also give what a_max and alpha_max imply through
- * Eqs. 27-30 for the robot (amr_mission_t.cfg.robot), for the figures
- * (amr_plot): force_max M a_max, torque_max I alpha_max, and
- * wheel_torque_max (r M a_max + (2 r / L) I alpha_max) / 2, a wheel's
- * torque at both at once; they are not counted as violations. */
+ * Eqs. 27-28 for the robot (amr_mission_t.cfg.robot), for the figures
+ * (amr_plot): force_max M a_max and torque_max I alpha_max; they are not
+ * counted as violations. */
 #ifndef AMR_HOST_MOTION_H
 #define AMR_HOST_MOTION_H
 
@@ -40,8 +40,9 @@
 
 typedef struct {
     float v_max, a_max, w_max, alpha_max, wheel_max; /* the limits checked */
+    float wheel_torque_max;  /* checked too: each wheel's torque, N m */
     float wheel_hw_max;      /* the motors' (reported, not checked) */
-    float force_max, torque_max, wheel_torque_max; /* implied (reported, not checked) */
+    float force_max, torque_max; /* implied (reported, not checked) */
     float ts;                /* s */
     uint32_t periods;        /* commands seen */
     float v1, v2, w1;        /* v one and two periods back, w one back */

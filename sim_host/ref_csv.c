@@ -32,8 +32,11 @@ void ref_csv_write(ref_csv_t *c, int32_t id, uint32_t index, float built_s, cons
     double dur = (double)tr->duration;
     uint64_t n = dur > 0.0 ? (uint64_t)ceil(dur * (double)REF_CSV_HZ) : 0u;
     for (uint64_t k = 0; k <= n && c->err == 0; ++k) {
-        double tk = (double)k / (double)REF_CSV_HZ;
-        float t = (float)(tk < dur ? tk : dur);
+        /* on the 1 kHz grid to the first sample at or past the end (at
+         * rest there: amr_traj_sample clamps), so that every step is one
+         * period: a last step of a few microseconds would turn the
+         * float rounding of its values into a finite difference */
+        float t = (float)((double)k / (double)REF_CSV_HZ);
         amr_traj_ref_t r;
         amr_traj_sample(tr, t, &r);
         out_printf(c->f, &c->err, "%d,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", (int)id,

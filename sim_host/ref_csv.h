@@ -1,7 +1,8 @@
 /* amr_sim run --reference-csv FILE (host only, issue 15's motion report,
  * tools/amrtools/motion_report.py): every reference a mission builds (each
  * robot; the first plan and each replan), sampled by amr_traj_sample at
- * REF_CSV_HZ from t = 0 to its duration, so that the reference can be
+ * REF_CSV_HZ from t = 0 to the first sample at or past its duration (at
+ * rest there), so that the reference can be
  * checked against the limits far finer than the control period. One CSV
  * row per sample:
  *   robot,traj,built_s,t,x,y,theta,v,w,s

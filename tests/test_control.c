@@ -203,14 +203,14 @@ START_TEST(tracker_deadbeat_step)
     amr_robot_params_paper(&rp);
     ck_assert_int_eq(amr_tracker_init(&tk, &rp, 0.2f, 1.0f, 1.0f), AMR_OK);
     amr_pose_t p = {1.0f, 1.0f, 0.1f};
-    amr_traj_ref_t next = {1.06f, 1.03f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+    amr_traj_ref_t next = {1.06f, 1.03f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     amr_wheel_cmd_t c;
     ck_assert_int_eq(amr_tracker_track(&tk, &p, &next, &next, &c), AMR_OK);
     amr_plant_step(&p, c.v_r, c.v_l, rp.L, 0.2f);
     ck_assert_float_eq_tol(p.x, 1.06f, 1e-5f);
     ck_assert_float_eq_tol(p.y, 1.03f, 1e-5f);
     /* far away: saturated with yaw priority, no wheel beyond the limit */
-    amr_traj_ref_t far = {5.0f, 1.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+    amr_traj_ref_t far = {5.0f, 1.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     ck_assert_int_eq(amr_tracker_track(&tk, &p, &far, &far, &c), AMR_OK);
     ck_assert_float_le(fabsf(c.v_r), 1.0f + 1e-6f);
     ck_assert_float_le(fabsf(c.v_l), 1.0f + 1e-6f);
@@ -274,7 +274,7 @@ START_TEST(predictor_converges_on_delayed_plant_analytic)
         tracker_with(&tk, g, d, 1.0f);
         delayed_plant_t pl;
         dplant_init(&pl, 0.9, 0.0, 0.0, d);
-        amr_traj_ref_t goal = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false};
+        amr_traj_ref_t goal = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         /* (below 0.1 mm the tracker stops correcting the position) */
         for (uint32_t t = 0; t < d + 9u; ++t) {
             double want = t <= d ? 0.1 : 0.1 * pow(1.0 - g, (double)(t - d));
@@ -320,8 +320,8 @@ START_TEST(predictor_keeps_deadbeat_under_delay)
             amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
             LOOP_INT(&lc, amr_tracker_predict(&tk, &z, NULL, NULL, &pred), ==, AMR_OK, "compensated %d tick %u",
                      comp, (unsigned)k);
-            amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
-            amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+            amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
+            amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
             amr_wheel_cmd_t c;
             LOOP_INT(&lc, amr_tracker_track(&tk, &pred, &now, &next, &c), ==, AMR_OK, "compensated %d tick %u",
                      comp, (unsigned)k);
@@ -427,7 +427,7 @@ START_TEST(predictor_edge_cases)
     amr_wheel_cmd_t sent[40];
     for (uint32_t k = 0; k < 40; ++k) {
         amr_traj_ref_t next = {0.01f * (float)(k + 1u), 0.002f * (float)(k * k % 7u), 0.0f,
-                               0.1f, 0.0f, 0.0f, false};
+                               0.1f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         ck_assert_int_eq(amr_tracker_track(&tk, &start, &next, &next, &sent[k]), AMR_OK);
     }
     amr_pose_t want = z;
@@ -466,7 +466,7 @@ START_TEST(odometry_prior_analytic)
         amr_pose_t z0 = {1.0f, 2.0f, th}, est, pred;
         ck_assert_int_eq(amr_tracker_predict(&tk, &z0, NULL, &est, &pred), AMR_OK);
         amr_traj_ref_t r1 = {1.0f + 0.06f * cosf(th), 2.0f + 0.06f * sinf(th), th, 0.3f, 0.0f,
-                             0.06f, false};
+                             0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         amr_wheel_cmd_t c1, c2;
         ck_assert_int_eq(amr_tracker_track(&tk, &z0, &r1, &r1, &c1), AMR_OK);
         ck_assert_float_eq_tol(c1.v_r, 0.3f, 1e-5f);
@@ -522,8 +522,8 @@ START_TEST(lost_command_bounds_heading_and_gain_analytic)
     amr_tracker_t tk;
     tracker_with(&tk, 1.0f, 0u, 1.0f);
     amr_pose_t z = {0.0f, 0.05f, 0.0f}, pred;
-    amr_traj_ref_t now = {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
-    amr_traj_ref_t next = {0.06f, 0.0f, 0.0f, 0.3f, 0.0f, 0.06f, false};
+    amr_traj_ref_t now = {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
+    amr_traj_ref_t next = {0.06f, 0.0f, 0.0f, 0.3f, 0.0f, 0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     amr_tracker_sent_t still = {0.0f, 0.0f};
     amr_wheel_cmd_t c;
     /* after the reset the stopped wheels agree with "nothing sent" */
@@ -544,7 +544,7 @@ START_TEST(lost_command_bounds_heading_and_gain_analytic)
     ck_assert_msg(fabs(w - 0.3 * -0.5 / ts) < 1e-5, "lossy w %.7f", w);
     ck_assert_msg(fabs(v - (0.06 + 0.3 * (proj - 0.06)) / ts) < 1e-5, "lossy v %.7f", v);
     /* in place: the turn to the target heading, at the lossy gain */
-    amr_traj_ref_t here = {0.0f, 0.05f, 1.0f, 0.0f, 0.0f, 0.0f, false};
+    amr_traj_ref_t here = {0.0f, 0.05f, 1.0f, 0.0f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     ck_assert_int_eq(amr_tracker_predict(&tk, &z, &still, NULL, &pred), AMR_OK);
     ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD); /* re-armed */
     ck_assert_int_eq(amr_tracker_track(&tk, &pred, &here, &here, &c), AMR_OK);
@@ -634,8 +634,8 @@ START_TEST(in_flight_poses_straight_analytic)
     amr_wheel_cmd_t c;
     for (int k = 1; k <= 2; ++k) {
         ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, &pred), AMR_OK);
-        amr_traj_ref_t now = {pred.x, 0.0f, 0.0f, 0.3f, 0.0f, pred.x, false};
-        amr_traj_ref_t next = {pred.x + 0.06f, 0.0f, 0.0f, 0.3f, 0.0f, pred.x + 0.06f, false};
+        amr_traj_ref_t now = {pred.x, 0.0f, 0.0f, 0.3f, 0.0f, pred.x, false, 0.0f, 0.0f, 0.0f, 0.0f};
+        amr_traj_ref_t next = {pred.x + 0.06f, 0.0f, 0.0f, 0.3f, 0.0f, pred.x + 0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
     }
     ck_assert_uint_eq(amr_tracker_in_flight(&tk, p), 2u);

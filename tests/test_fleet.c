@@ -99,9 +99,15 @@ START_TEST(objective_fillet_is_the_trajectorys)
     amr_traj_limits_t lim;
     amr_traj_limits_default(&lim);
     ck_assert_int_eq(amr_traj_build(&tr, &m, c, xy, 3, &lim), AMR_OK);
+    /* the corner's size: the radius of the circular fillet with the
+     * spiral pair's tangent points, R = d / tan(phi / 2) */
+    double phi = fabs(atan2(-1.7, 0.0) - atan2(-0.8, 2.45)); /* -18 to -90 degrees */
     double R = 0.0;
     for (uint32_t i = 0; i < tr.n_pieces; ++i) {
-        if (tr.piece[i].kind == AMR_PIECE_ARC) R = 1.0 / fabs((double)tr.piece[i].curvature);
+        if (tr.piece[i].kind == AMR_PIECE_SPIRAL) {
+            double d = hypot((double)tr.piece[i].x0 - 5.45, (double)tr.piece[i].y0 - 2.2);
+            R = d / tan(0.5 * phi);
+        }
     }
     ck_assert(R > 0.01 && R < 0.59); /* shrunk for the obstacle */
     amr_objective_t o;
@@ -110,7 +116,6 @@ START_TEST(objective_fillet_is_the_trajectorys)
     amr_objective_terms(&o, &m, c, xy, 3, &t);
     amr_objective_terms(&o, NULL, c, xy, 3, &tfree);
     double rm = 0.035 * 1.130, ki = 2.0 * 0.035 / 0.25 * 0.36;
-    double phi = fabs(atan2(-1.7, 0.0) - atan2(-0.8, 2.45)); /* -18 to -90 degrees */
     double va = 0.6 / (1.0 + 0.125 / R);
     va = va < 0.4 ? va : 0.4;
     double h = va / R, u = R * phi / (va * 0.2);

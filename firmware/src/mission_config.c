@@ -25,6 +25,9 @@ void amr_mission_config_default(amr_mission_config_t *cfg, const amr_map_t *map)
     amr_traj_limits_default(&cfg->limits);
     amr_robot_params_paper(&cfg->robot);
     cfg->limits.L = cfg->robot.L; /* limits.ts: AMR_CONTROL_PERIOD_S, the HAL's at init */
+    cfg->limits.r = cfg->robot.r;
+    cfg->limits.M = cfg->robot.M;
+    cfg->limits.I = cfg->robot.I;
     cfg->tracking_margin = 0.05f;
     cfg->wheel_hw_max = 1.0f;
     /* 1 = deadbeat: on the noise-free plant the robot lands on every

@@ -43,6 +43,11 @@ void amr_mission_config_set_robot(amr_mission_config_t *cfg, const amr_robot_mod
     cfg->limits.wheel_max = m->wheel_max;
     cfg->limits.alpha_max = m->alpha_max;
     cfg->limits.L = m->body.L;
+    cfg->limits.w_max = m->w_max;
+    cfg->limits.torque_max = m->torque_max;
+    cfg->limits.r = m->body.r;
+    cfg->limits.M = m->body.M;
+    cfg->limits.I = m->body.I;
     /* as amr_mission_config_default derives them */
     cfg->peer_separation = amr_robot_separation(cfg->plan.clearance, &cfg->robot);
     cfg->peer_margin = 2.0f * cfg->limits.v_max * cfg->limits.ts + 0.02f;

@@ -1,17 +1,33 @@
-/* From a planned polyline to a smooth, timed reference (issue 4).
+/* From a planned polyline to a smooth, timed reference (issues 4 and 15).
  *
- * Geometry: the polyline's corners are replaced by circular fillets
- * tangent to both segments (a parametric curve of lines and arcs, never
- * y(x)). Each fillet is checked against the map at the clearance: an arc
- * is free when the polyline inscribed in it is free at c + sagitta, which
- * is exact-conservative. A fillet that collides is shrunk; one that cannot
- * be made free becomes a sharp corner, where the robot stops and turns in
- * place.
+ * Geometry: each corner of the polyline is replaced by a symmetric pair of
+ * Euler spirals (clothoids) tangent to both segments: the curvature rises
+ * linearly from 0 to its peak and falls back to 0, so it is continuous
+ * along the whole curve (lines and spirals, a parametric curve, never
+ * y(x)). Each spiral pair is checked against the map at the clearance: it
+ * is free when the polyline inscribed in it is free at c + the sagitta
+ * bound of its chords (a curve of curvature at most k departs from a chord
+ * of arc length h by at most (1 - cos(k h / 2)) / k), which is
+ * exact-conservative. A pair that collides is made smaller (and so
+ * slower: the angular acceleration kappa' v^2 caps the speed at
+ * sqrt(alpha_max / kappa')); one that cannot be made free leaves a sharp
+ * corner, where the robot stops and turns in place.
  *
- * Timing: a velocity profile over arc length under v_max, a_max and the
- * wheel-speed limit (v (1 + |kappa| L / 2) <= wheel_max), zero at the start,
- * the goal and every sharp corner; turns in place under the wheel limit and
- * alpha_max. amr_traj_sample evaluates the reference at any time.
+ * Timing: a time-optimal speed profile over arc length under every limit
+ * of the robot (docs/equations.md, "Speed profile"): speed v_max,
+ * tangential acceleration a_max, angular speed w_max, angular acceleration
+ * alpha_max (w' = kappa' v^2 + kappa a), each wheel's speed
+ * (v (1 + |kappa| L / 2) <= wheel_max) and each wheel's torque (Eqs.
+ * 25-30 with the body's r, M, I). The reachability analysis of TOPP-RA
+ * (Pham and Pham 2018) on the knots of each leg: a backward pass of the
+ * largest controllable x = v^2 at each knot, then a forward pass of the
+ * largest feasible acceleration, with the constraints of each knot
+ * interval applied at both its ends and at every point inside where the
+ * curvature's slope changes (exact for these pieces: there the angular
+ * acceleration and the torques are linear in s). Zero at the start, the
+ * goal and every sharp corner; turns in place under the wheel speed,
+ * w_max, alpha_max and the torque limit. amr_traj_sample evaluates the
+ * reference at any time.
  *
  * The robot drives straight chords between the samples at k Ts (Eqs. 3-5),
  * which near a tight corner can cut inside the curve. After timing, every
@@ -41,35 +57,53 @@ typedef struct {
     float fillet_max; /* m, largest fillet radius tried */
     float L;          /* wheel base, m */
     float ts;         /* control period, s: the plant drives straight chords
-                         between samples, so arcs keep their sagitta too */
+                         between samples, so curves keep their sagitta too */
+    float w_max;      /* rad/s, platform angular speed */
+    float torque_max; /* N m, each wheel (Eqs. 25-30) */
+    float r, M, I;    /* the body for the torques: wheel radius m, mass kg,
+                         moment of inertia kg m^2 */
 } amr_traj_limits_t;
 
 /* v_max 0.4, a_max 0.5, wheel_max 0.6, alpha_max 2, fillet_max 0.6, L 0.25,
- * ts AMR_CONTROL_PERIOD_S (0.2). */
+ * ts AMR_CONTROL_PERIOD_S (0.2), w_max 4.8 (= 2 wheel_max / L), torque_max
+ * 1.0, and the paper's body r 0.035, M 1.13, I 0.36. */
 void amr_traj_limits_default(amr_traj_limits_t *lim);
 
-/* Below this fillet radius (m) a corner stays sharp. */
+/* Below this size (m, see amr_traj_fillet_radius) a corner stays sharp. */
 #define AMR_TRAJ_MIN_FILLET 0.005f
 
-/* The fillet radius amr_traj_build gives the corner (vx, vy) entered on
- * heading h_in and turning by dth (signed, nonzero): r0 (the largest the
- * neighbouring segments allow) halved until the arc, and the chords of one
- * period the robot drives along it at the arc's speed limit (lim's
- * wheel_max, L, v_max, ts), are free at clearance c; 0 when no radius of
- * at least AMR_TRAJ_MIN_FILLET is (a sharp corner). The planner's energy
- * term (objective.c) asks the same question so that it sees the radius
- * the trajectory will drive. */
+/* The size amr_traj_build gives the corner (vx, vy) entered on heading
+ * h_in and turning by dth (signed, nonzero), as the radius r of the
+ * circular fillet with the same tangent points (the spiral pair leaves
+ * each segment r tan(|dth| / 2) from the vertex; its peak curvature is
+ * amr_traj_spiral_peak(dth, r)): r0 (the largest the neighbouring segments
+ * allow) halved, then bisected, until the spiral pair, and the chords of
+ * one period the robot drives along it at its speed limit (lim's
+ * wheel_max, w_max, L, v_max, ts), are free at clearance c; 0 (a sharp
+ * corner) when none of at least AMR_TRAJ_MIN_FILLET is. The planner's
+ * energy term (objective.c)
+ * asks the same question so that it sees the corner the trajectory will
+ * drive. */
 float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, float h_in,
                              float dth, float r0, const amr_traj_limits_t *lim);
 
-typedef enum { AMR_PIECE_LINE = 0, AMR_PIECE_ARC = 1 } amr_piece_kind_t;
+/* The peak curvature (1/m, > 0) of the symmetric spiral pair turning by
+ * |dth| (0 < |dth| < pi) whose tangent points are r tan(|dth| / 2) from
+ * the vertex; 0 for a size or turn out of range. */
+float amr_traj_spiral_peak(float dth, float r);
+
+/* LINE: a straight segment. SPIRAL: a symmetric pair of Euler spirals:
+ * over its first half (length / 2) the curvature rises linearly from 0 to
+ * `curvature`, over the second it falls back to 0; it turns by
+ * curvature * length / 2. */
+typedef enum { AMR_PIECE_LINE = 0, AMR_PIECE_SPIRAL = 1 } amr_piece_kind_t;
 
 typedef struct {
     amr_piece_kind_t kind;
     float x0, y0;     /* start point */
     float heading0;   /* heading at the start (rad) */
     float length;     /* arc length */
-    float curvature;  /* 1/R signed, CCW positive (ARC); 0 for LINE */
+    float curvature;  /* peak curvature, signed, CCW positive (SPIRAL); 0 for LINE */
     float s0;         /* arc length at the piece's start */
 } amr_piece_t;
 
@@ -93,7 +127,8 @@ typedef struct {
     uint32_t n_knots;
     float v[AMR_TRAJ_MAX_KNOTS];        /* speed at each knot of each leg */
     float t[AMR_TRAJ_MAX_KNOTS];        /* time at each knot, turns included */
-    float cap[AMR_TRAJ_MAX_KNOTS];      /* extra speed caps from the sample check */
+    uint16_t cap[AMR_TRAJ_MAX_KNOTS];   /* extra speed caps from the sample check,
+                                           in v_max / 65535 (0: none) */
     uint32_t slowdowns;                 /* rounds of the sample check that slowed down */
     float duration;                     /* s */
     uint32_t sharp_corners;             /* corners left unsmoothed */
@@ -105,6 +140,10 @@ typedef struct {
     float v, w;         /* reference platform speed and turn rate */
     float s;            /* arc length reached */
     bool done;          /* t >= duration */
+    float a;            /* tangential acceleration dv/dt, m/s^2 */
+    float alpha;        /* angular acceleration dw/dt, rad/s^2 */
+    float kappa;        /* curvature at s, 1/m (0 turning in place) */
+    float dkappa;       /* its slope d kappa / ds, 1/m^2 */
 } amr_traj_ref_t;
 
 /* Builds the trajectory through xy[0..2n) (n >= 2 points, as the planner
@@ -115,11 +154,21 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
 /* The reference at time t (clamped to [0, duration]). */
 void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref);
 
+/* The range [*lo, *hi] of tangential accelerations (m/s^2) that keep
+ * every limit of tr->lim (a_max, alpha_max, each wheel's torque) at arc
+ * length s moving at speed v >= 0, on either side of s where the
+ * curvature's slope changes there; lo <= 0 <= hi while the speed is within
+ * the profile's. For braking and resuming along the path (a governor of
+ * the path speed). */
+void amr_traj_accel_range(const amr_traj_t *tr, float s, float v, float *lo, float *hi);
+
 /* Point, heading and curvature at arc length s. */
 void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *heading,
                     float *curvature);
 
-/* Exact distance from (x, y) to the trajectory's curve (lines and arcs). */
+/* Distance from (x, y) to the trajectory's curve (lines exactly; spirals
+ * by their nearest point, Newton-refined from an inscribed polyline: to
+ * well under 1e-5 m). */
 float amr_traj_distance(const amr_traj_t *tr, float x, float y);
 
 /* The same over the part of the curve whose arc length overlaps
