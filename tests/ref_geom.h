@@ -120,4 +120,46 @@ static inline double ref_polyline_clearance(const amr_map_t *m, const float *xy,
     return best;
 }
 
+/* The symmetric Euler-spiral pair at a corner, in double and by a method
+ * of its own (midpoint integration of the heading, n steps), for checking
+ * trajectory.c's pieces: entered at (vx, vy) - d (cos h, sin h) on heading
+ * h, turning by dth (signed), its tangent points d = r tan(|dth| / 2) from
+ * the vertex (r the size of amr_traj_fillet_radius). Each half turns
+ * |dth| / 2 over lh with d = lh (Fc + Fs tan(|dth| / 2)) (Fc, Fs: the
+ * integrals over [0, 1] of cos and sin of (|dth| / 2) t^2, by Simpson);
+ * writes lh and the peak curvature, and the n + 1 points (x[i], y[i]) at
+ * arc lengths 2 lh i / n when x, y are not NULL. */
+static inline void ref_spiral_pair(double vx, double vy, double h, double dth, double r, int n,
+                                   double *lh_out, double *peak_out, double *x, double *y)
+{
+    double a = fabs(dth), fc = 0.0, fs = 0.0;
+    const int N = 2000;
+    for (int i = 0; i <= N; ++i) {
+        double t = (double)i / N, w = (i == 0 || i == N) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+        fc += w * cos(0.5 * a * t * t);
+        fs += w * sin(0.5 * a * t * t);
+    }
+    fc /= 3.0 * N;
+    fs /= 3.0 * N;
+    double d = r * tan(0.5 * a), lh = d / (fc + fs * tan(0.5 * a)), K = a / lh;
+    double sg = dth > 0.0 ? 1.0 : -1.0;
+    *lh_out = lh;
+    *peak_out = K;
+    if (x == NULL || y == NULL) {
+        return;
+    }
+    double px = vx - d * cos(h), py = vy - d * sin(h), step = 2.0 * lh / n;
+    x[0] = px;
+    y[0] = py;
+    for (int i = 0; i < n; ++i) {
+        double u = (i + 0.5) * step; /* the heading at the step's middle */
+        double turned = u <= lh ? 0.5 * K * u * u / lh
+                                : K * lh - 0.5 * K * (2.0 * lh - u) * (2.0 * lh - u) / lh;
+        px += step * cos(h + sg * turned);
+        py += step * sin(h + sg * turned);
+        x[i + 1] = px;
+        y[i + 1] = py;
+    }
+}
+
 #endif

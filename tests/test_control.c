@@ -92,10 +92,21 @@ START_TEST(corner_fillet_respects_limits)
     float xy[] = {1.0f, 1.0f, 5.0f, 1.0f, 5.0f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
     ck_assert_uint_eq(g_tr.sharp_corners, 0);
-    ck_assert_uint_eq(g_tr.n_pieces, 3); /* line, arc, line */
-    /* a 90 degree fillet of radius 0.6 m shortens the path by (2 - pi/2) R */
-    ck_assert_float_eq_tol(g_tr.length, 8.0f - (2.0f - (float)M_PI_2) * 0.6f, 1e-4f);
-    ck_assert_float_eq_tol(g_tr.piece[1].curvature, 1.0f / 0.6f, 1e-4f);
+    ck_assert_uint_eq(g_tr.n_pieces, 3); /* line, spiral pair, line */
+    /* the 90 degree spiral pair of size 0.6 m leaves each line d = 0.6 tan 45
+     * = 0.6 m from the vertex (tests/ref_geom.h, independent of the
+     * firmware's Gauss-Legendre): length 8 - 2 d + 2 lh */
+    double lh, peak;
+    ref_spiral_pair(5.0, 1.0, 0.0, M_PI_2, 0.6, 0, &lh, &peak, NULL, NULL);
+    ck_assert_double_eq_tol(g_tr.length, 8.0 - 1.2 + 2.0 * lh, 1e-4);
+    ck_assert_double_eq_tol(g_tr.piece[1].curvature, peak, 1e-4 * peak);
+    ck_assert_double_eq_tol(g_tr.piece[1].x0, 4.4, 1e-5); /* the tangent points */
+    float ex, ey, eh, ek;
+    amr_traj_point(&g_tr, g_tr.piece[2].s0, &ex, &ey, &eh, &ek);
+    ck_assert_double_eq_tol(ex, 5.0, 2e-5);
+    ck_assert_double_eq_tol(ey, 1.6, 2e-5);
+    ck_assert_double_eq_tol(g_tr.piece[2].x0, 5.0, 1e-5);
+    ck_assert_double_eq_tol(g_tr.piece[2].y0, 1.6, 1e-5);
     check_limits_and_clearance(&m, &lim, 0.15f);
 }
 END_TEST
@@ -113,7 +124,8 @@ START_TEST(fillet_shrinks_near_an_obstacle_or_turns_in_place)
     float xy[] = {1.0f, 1.0f, 5.3f, 1.0f, 5.3f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
     ck_assert_uint_eq(g_tr.sharp_corners, 0);
-    ck_assert_float_lt(1.0f / g_tr.piece[1].curvature, 0.6f); /* shrunk */
+    /* shrunk: the size-0.6 pair's peak curvature is 2.68 / m */
+    ck_assert_float_gt(g_tr.piece[1].curvature, amr_traj_spiral_peak(AMR_PI_F / 2.0f, 0.6f));
     check_limits_and_clearance(&m, &lim, 0.15f);
     /* at c = 0 a path that touches the obstacle's corner keeps it sharp:
      * the robot stops and turns in place */
@@ -134,9 +146,9 @@ END_TEST
 /* amr_traj_fillet_radius, the search the trajectory and the energy term
  * share: r0 on a free map; near an obstacle a radius between the first
  * free one of the halving (r0 / 2^j) and twice that (the bisection after
- * it) whose arc keeps the clearance by the brute-force reference (2,000
- * chords of the true arc), the one amr_traj_build drives; 0 when no radius
- * down to AMR_TRAJ_MIN_FILLET fits. */
+ * it) whose spiral pair keeps the clearance by the brute-force reference
+ * (2,000 chords of the true curve), the one amr_traj_build drives; 0 when
+ * no size down to AMR_TRAJ_MIN_FILLET fits. */
 START_TEST(fillet_radius_search)
 {
     amr_map_t m;
@@ -156,18 +168,22 @@ START_TEST(fillet_radius_search)
     ck_assert_float_le(q, r); /* at least the halving's radius */
     ck_assert_float_lt(r, 2.0f * q); /* below the blocked one */
     ck_assert_float_gt(r, q); /* the bisection gained something here */
-    /* the arc from the tangent point (5.3 - r, 1) around the centre
-     * (5.3 - r, 1 + r), by the reference */
-    double ox = 5.3 - r, oy = 1.0 + r, worst = 1e9;
+    /* the spiral pair of that size, by the reference (2,000 chords of a
+     * double integration of its heading), keeps the clearance */
+    static double sx[2001], sy[2001];
+    double lh, peak, worst = 1e9;
+    ref_spiral_pair(5.3, 1.0, 0.0, M_PI_2, r, 2000, &lh, &peak, sx, sy);
     for (int k = 0; k < 2000; ++k) {
-        double a0 = -M_PI_2 + M_PI_2 * k / 2000.0, a1 = -M_PI_2 + M_PI_2 * (k + 1) / 2000.0;
-        double d = ref_clearance(&m, ox + r * cos(a0), oy + r * sin(a0), ox + r * cos(a1), oy + r * sin(a1));
+        double d = ref_clearance(&m, sx[k], sy[k], sx[k + 1], sy[k + 1]);
         worst = d < worst ? d : worst;
     }
-    ck_assert_msg(worst >= 0.15 - 1e-5, "arc of radius %g comes %g m from the obstacle", (double)r, worst);
+    ck_assert_msg(worst >= 0.15 - 1e-5, "spiral pair of size %g comes %g m from the obstacle", (double)r, worst);
+    ck_assert_double_eq_tol(sx[2000], 5.3, 1e-6); /* it ends on the exit line */
+    ck_assert_double_eq_tol(sy[2000], 1.0 + r, 1e-6);
     float xy[] = {1.0f, 1.0f, 5.3f, 1.0f, 5.3f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
-    ck_assert_float_eq_tol(1.0f / g_tr.piece[1].curvature, r, 1e-6f * r);
+    ck_assert_double_eq_tol(g_tr.piece[1].curvature, peak, 1e-4 * peak);
+    ck_assert_double_eq_tol(g_tr.piece[1].length, 2.0 * lh, 1e-5);
     /* a clearance that no fillet of the corner keeps: a sharp corner */
     for (int cy = 0; cy < 40; ++cy)
         for (int cx = 54; cx < 56; ++cx) amr_map_set(&m, cx, cy, true);

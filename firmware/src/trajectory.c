@@ -155,10 +155,16 @@ float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, 
                              float dth, float r0, const amr_traj_limits_t *lim)
 {
     float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
+    float a = fabsf(dth);
     if (!(amr_traj_spiral_peak(dth, 1.0f) > 0.0f)) {
         return 0.0f;
     }
-    for (float r = r0; r >= AMR_TRAJ_MIN_FILLET; r *= 0.5f) {
+    /* the size whose half length is AMR_TRAJ_MIN_SPIRAL (lh is
+     * proportional to the size) */
+    float r_min = AMR_TRAJ_MIN_SPIRAL * spiral_tangent_ratio(a) * amr_cosf(0.5f * a) /
+                  amr_sinf(0.5f * a);
+    if (r_min < AMR_TRAJ_MIN_FILLET) r_min = AMR_TRAJ_MIN_FILLET;
+    for (float r = r0; r >= r_min; r *= 0.5f) {
         if (!spiral_free(map, c, vx, vy, ux, uy, h_in, dth, r, lim)) {
             continue;
         }
@@ -310,7 +316,8 @@ static void lp_add(lp_t *lp, float A, float B, float c_lo, float c_hi)
 }
 
 /* At a point of curvature k and slope dk whose x is x_first + e 2 ds u
- * (e = 0: the interval's first knot, 1: its last): the angular
+ * (e = 0: the interval's first knot, 1: its last, between: a point
+ * inside, x being linear in s): the angular
  * acceleration dk x + k u and the wheel torques (Eqs. 25-30: tau =
  * (r M u +- (2 r / L) I alpha) / 2) within their limits. */
 static void lp_point(lp_t *lp, const amr_traj_limits_t *lim, float k, float dk, float e, float ds)
@@ -390,9 +397,9 @@ static void interval_curvature(const amr_traj_t *tr, float s_knot, float s_next,
 /* The constraints of the interval [s_a, s_a + ds] reaching x_hi_next at
  * its end: |u| <= a_max, 0 <= x + 2 ds u <= x_hi_next, x <= x_cap, and at
  * each end and slope change (lp_point). On each stretch between them the
- * slope is constant, so the angular acceleration and the torques are
- * linear in s there: their extremes are at the stretch's ends, where x
- * lies between the interval's end values. With more slope changes than
+ * slope is constant and x = v^2 linear in s (constant u), so the angular
+ * acceleration and the torques are linear in s there: their extremes are
+ * at the stretch's ends. With more slope changes than
  * kept, the curvature's and the slope's ranges over the interval bound
  * every point (conservative). */
 static void lp_interval(const amr_traj_t *tr, float s_a, float ds, float x_cap, float x_hi_next,
@@ -422,10 +429,10 @@ static void lp_interval(const amr_traj_t *tr, float s_a, float ds, float x_cap, 
     curvature_at(tr, s_a, 1.0f, &k, &dk);
     lp_point(lp, lim, k, dk, 0.0f, ds);
     for (uint32_t j = 0; j < n; ++j) {
+        float e = (at[j] - s_a) / ds; /* x there is x + 2 (e ds) u, exactly */
         for (unsigned side = 0; side < 2u; ++side) {
             curvature_at(tr, at[j], side ? 1.0f : -1.0f, &k, &dk);
-            lp_point(lp, lim, k, dk, 0.0f, ds);
-            lp_point(lp, lim, k, dk, 1.0f, ds);
+            lp_point(lp, lim, k, dk, e, ds);
         }
     }
     curvature_at(tr, s_b, -1.0f, &k, &dk);

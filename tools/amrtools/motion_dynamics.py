@@ -32,6 +32,7 @@ TOL = 1e-3
 TOPP_DS = 0.005
 TOPP_DS_RETRY = (0.0025, 0.001)
 MIN_GRID = 100
+GRID_DKAPPA = 0.25  # 1/m: the most the curvature may change between two gridpoints
 #: samples closer than this in arc length are one point of the geometric path (m)
 PATH_EPS = 1e-6
 #: a turn in place moves the heading by more than this (rad) without moving along the path
@@ -234,7 +235,7 @@ def topp_move(s: np.ndarray, theta: np.ndarray, rb: Robot, lim: Limits, full: bo
     tau = lim.wheel_torque if (full and lim.wheel_torque is not None) else big
     acc = np.array([lim.a_max, lim.alpha_max if full else big, big, big, tau, tau])
     length = float(s[-1] - s[0])
-    grid = np.linspace(0.0, length, max(MIN_GRID, int(math.ceil(length / ds))) + 1)
+    grid = topp_grid(s - s[0], theta, length, ds)
     inst = algo.TOPPRA([constraint.JointVelocityConstraint(np.stack([-vel, vel], axis=1)),
                         constraint.JointAccelerationConstraint(np.stack([-acc, acc], axis=1))],
                        path, gridpoints=grid, parametrizer="ParametrizeConstAccel")
@@ -246,6 +247,23 @@ def topp_move(s: np.ndarray, theta: np.ndarray, rb: Robot, lim: Limits, full: bo
     if np.any(mean <= 0.0):
         return math.inf
     return float(np.sum(2.0 * np.diff(grid) / mean))
+
+
+def topp_grid(s: np.ndarray, theta: np.ndarray, length: float, ds: float) -> np.ndarray:
+    """TOPP-RA's gridpoints over [0, length]: every ds at most, and closer where the curvature
+    changes fast, so that no stretch between two of them turns its curvature by more than
+    GRID_DKAPPA (TOPP-RA checks its constraints at the gridpoints only: a corner curve a few
+    millimetres long between two of them would be driven as if it were not there)."""
+    uniform = np.linspace(0.0, length, max(MIN_GRID, int(math.ceil(length / ds))) + 1)
+    if len(s) < 3:
+        return uniform
+    kappa = np.gradient(np.unwrap(theta), s)
+    variation = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(kappa)))])
+    n = int(variation[-1] / GRID_DKAPPA)
+    if n == 0:
+        return uniform
+    extra = np.interp(np.linspace(0.0, variation[-1], n + 1), variation, s)
+    return np.unique(np.concatenate([uniform, np.clip(extra, 0.0, length)]))
 
 
 def turn_alpha(rb: Robot, lim: Limits, full: bool) -> float:

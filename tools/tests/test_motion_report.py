@@ -118,5 +118,8 @@ def test_case_a_report(amr_sim: str, tmp_path) -> None:
     assert (tmp_path / "img" / "motion_case_a_reference.png").exists()
     row = next(line for line in text.splitlines() if line.startswith("| Case A | 1 |"))
     cells = [c.strip() for c in row.split("|")]
-    ours, kin_ratio = float(cells[4]), float(cells[9])
-    assert 10 < ours < 40 and kin_ratio == pytest.approx(1.0, abs=0.05)
+    ours, ratio, kin_ratio = float(cells[4]), float(cells[7]), float(cells[9])
+    # within 5 % of TOPP-RA's time-optimal duration under every limit, and not faster than
+    # the optimum beyond its grid's error; the generator's old limits (without dw/dt and the
+    # torques along the legs) are looser, so ours is no faster than that optimum either
+    assert 10 < ours < 40 and 0.98 <= ratio <= 1.05 and kin_ratio >= 0.98

@@ -71,6 +71,12 @@ void amr_traj_limits_default(amr_traj_limits_t *lim);
 
 /* Below this size (m, see amr_traj_fillet_radius) a corner stays sharp. */
 #define AMR_TRAJ_MIN_FILLET 0.005f
+/* Nor is a spiral pair made whose half length would be below this (m):
+ * through one so short the angular acceleration kappa' v^2 (kappa' =
+ * |dth| / lh^2) allows only a crawl, which takes as long as stopping and
+ * turning in place (2 sqrt(|dth| / alpha_max) either way) and would sit
+ * inside one interval of the profile's knots. */
+#define AMR_TRAJ_MIN_SPIRAL 0.03f
 
 /* The size amr_traj_build gives the corner (vx, vy) entered on heading
  * h_in and turning by dth (signed, nonzero), as the radius r of the
@@ -80,7 +86,8 @@ void amr_traj_limits_default(amr_traj_limits_t *lim);
  * allow) halved, then bisected, until the spiral pair, and the chords of
  * one period the robot drives along it at its speed limit (lim's
  * wheel_max, w_max, L, v_max, ts), are free at clearance c; 0 (a sharp
- * corner) when none of at least AMR_TRAJ_MIN_FILLET is. The planner's
+ * corner) when none of at least AMR_TRAJ_MIN_FILLET, and of half length at
+ * least AMR_TRAJ_MIN_SPIRAL, is. The planner's
  * energy term (objective.c)
  * asks the same question so that it sees the corner the trajectory will
  * drive. */
