@@ -203,9 +203,7 @@ json_t *host_robot_json(const host_robot_t *r)
     }
     jset(j, "limits", l);
     json_t *ne = json_array();
-    json_array_append_new(ne, jstr("angular_speed"));
-    json_array_append_new(ne, jstr("wheel_torque"));
-    json_array_append_new(ne, jstr("jerk"));
+    json_array_append_new(ne, jstr("jerk")); /* the others shape the reference (trajectory.h) */
     jset(j, "not_enforced", ne);
     return j;
 }

@@ -6,8 +6,7 @@
 
 #include "amr/collide.h"
 #include "amr/mathf.h"
-
-#define CHORD_ANGLE 0.15f /* rad per chord of the inscribed check polyline */
+#include "trajectory_priv.h"
 
 void amr_traj_limits_default(amr_traj_limits_t *lim)
 {
@@ -23,166 +22,6 @@ void amr_traj_limits_default(amr_traj_limits_t *lim)
     lim->r = 0.035f;
     lim->M = 1.13f;
     lim->I = 0.36f;
-}
-
-/* --- the spiral pair -------------------------------------------------- */
-
-/* Gauss-Legendre, 6 nodes on [0, 1]: the integrals of cos and sin of a
- * heading quadratic in s over half a spiral (a turn of at most pi / 2) to
- * float precision. */
-static const float GL_X[6] = {0.033765242898424f, 0.169395306766868f, 0.380690406958402f,
-                              0.619309593041598f, 0.830604693233132f, 0.966234757101576f};
-static const float GL_W[6] = {0.085662246189585f, 0.180380786524069f, 0.233956967286346f,
-                              0.233956967286346f, 0.180380786524069f, 0.085662246189585f};
-
-/* Heading gained from a spiral's start at u along it (peak curvature K,
- * half length lh). */
-static float spiral_turned(float K, float lh, float u)
-{
-    if (u <= lh) {
-        return 0.5f * K * u * u / lh;
-    }
-    float w = 2.0f * lh - u;
-    w = w > 0.0f ? w : 0.0f;
-    return K * lh - 0.5f * K * w * w / lh;
-}
-
-/* The displacement over [u0, u1] of the spiral starting on heading h0
- * (both ends within one half: the heading is quadratic there). */
-static void spiral_move(float h0, float K, float lh, float u0, float u1, float *dx, float *dy)
-{
-    float sx = 0.0f, sy = 0.0f, du = u1 - u0;
-    for (unsigned i = 0; i < 6u; ++i) {
-        float h = h0 + spiral_turned(K, lh, u0 + du * GL_X[i]);
-        sx += GL_W[i] * amr_cosf(h);
-        sy += GL_W[i] * amr_sinf(h);
-    }
-    *dx = sx * du;
-    *dy = sy * du;
-}
-
-/* The point at u along the spiral (x0, y0, h0, K, lh). */
-static void spiral_at(float x0, float y0, float h0, float K, float lh, float u, float *x, float *y)
-{
-    float dx, dy;
-    float a = u < lh ? u : lh;
-    spiral_move(h0, K, lh, 0.0f, a, &dx, &dy);
-    *x = x0 + dx;
-    *y = y0 + dy;
-    if (u > lh) {
-        spiral_move(h0, K, lh, lh, u, &dx, &dy);
-        *x += dx;
-        *y += dy;
-    }
-}
-
-/* Tangent length over half length of the symmetric pair turning by
- * a = |dth|: d = lh (Fc + Fs tan(a / 2)), Fc, Fs the integrals over
- * [0, 1] of cos and sin of (a / 2) t^2 (the end of the first half, in
- * units of lh, in the frame of the entry line). */
-static float spiral_tangent_ratio(float a)
-{
-    float dx, dy;
-    spiral_move(0.0f, a, 1.0f, 0.0f, 1.0f, &dx, &dy); /* K lh = a: K = a, lh = 1 */
-    return dx + dy * amr_sinf(0.5f * a) / amr_cosf(0.5f * a);
-}
-
-float amr_traj_spiral_peak(float dth, float r)
-{
-    float a = fabsf(dth);
-    if (!(a > 0.0f) || !(a < AMR_PI_F) || !(r > 0.0f)) {
-        return 0.0f;
-    }
-    float d = r * amr_sinf(0.5f * a) / amr_cosf(0.5f * a);
-    float lh = d / spiral_tangent_ratio(a);
-    return a / lh; /* the pair turns by K lh */
-}
-
-/* The largest speed a curvature k allows: v_max, each wheel's speed
- * v (1 + |k| L / 2) <= wheel_max, and |k| v <= w_max. */
-static float curvature_speed(const amr_traj_limits_t *lim, float k)
-{
-    k = fabsf(k);
-    float v = lim->wheel_max / (1.0f + 0.5f * k * lim->L);
-    if (v > lim->v_max) v = lim->v_max;
-    if (k * v > lim->w_max) v = lim->w_max / k;
-    return v;
-}
-
-/* (1 - cos(k h / 2)) / k: how far a curve of curvature at most k departs
- * from the chord of an arc length h of it. */
-static float sagitta(float k, float h)
-{
-    float ang = 0.5f * k * h;
-    if (ang > 0.5f * AMR_PI_F) ang = 0.5f * AMR_PI_F;
-    return k > 0.0f ? (1.0f - amr_cosf(ang)) / k : 0.0f;
-}
-
-/* Is the spiral pair of size r at corner (vx, vy) (entered along
- * (ux, uy) on heading h_in, turning by dth) free at clearance c, and so
- * are the chords of one period the robot drives along it? Its inscribed
- * polyline (an even number of chords, one vertex at the peak) is checked
- * at c + the chords' sagitta bound + the driven chords' own. */
-static bool spiral_free(const amr_map_t *map, float c, float vx, float vy, float ux, float uy,
-                        float h_in, float dth, float r, const amr_traj_limits_t *lim)
-{
-    float a = fabsf(dth);
-    float d = r * amr_sinf(0.5f * a) / amr_cosf(0.5f * a);
-    float lh = d / spiral_tangent_ratio(a);
-    float K = a / lh;
-    uint32_t m = 2u * ((uint32_t)(a / CHORD_ANGLE) / 2u + 1u);
-    float h = 2.0f * lh / (float)m;
-    float v_peak = curvature_speed(lim, K);
-    float sag = sagitta(K, h) + sagitta(K, v_peak * lim->ts);
-    float Ks = dth > 0.0f ? K : -K;
-    float px = vx - d * ux, py = vy - d * uy;
-    for (uint32_t k = 0; k < m; ++k) {
-        float dx, dy;
-        spiral_move(h_in, Ks, lh, h * (float)k, h * (float)(k + 1u), &dx, &dy);
-        if (!amr_segment_free(map, px, py, px + dx, py + dy, c + sag)) {
-            return false;
-        }
-        px += dx;
-        py += dy;
-    }
-    return true;
-}
-
-/* Bisection steps after the halving search found a free size. */
-#define FILLET_BISECTIONS 6u
-
-float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, float h_in,
-                             float dth, float r0, const amr_traj_limits_t *lim)
-{
-    float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
-    float a = fabsf(dth);
-    if (!(amr_traj_spiral_peak(dth, 1.0f) > 0.0f)) {
-        return 0.0f;
-    }
-    /* the size whose half length is AMR_TRAJ_MIN_SPIRAL (lh is
-     * proportional to the size) */
-    float r_min = AMR_TRAJ_MIN_SPIRAL * spiral_tangent_ratio(a) * amr_cosf(0.5f * a) /
-                  amr_sinf(0.5f * a);
-    if (r_min < AMR_TRAJ_MIN_FILLET) r_min = AMR_TRAJ_MIN_FILLET;
-    for (float r = r0; r >= r_min; r *= 0.5f) {
-        if (!spiral_free(map, c, vx, vy, ux, uy, h_in, dth, r, lim)) {
-            continue;
-        }
-        /* Between this size and the blocked one twice as large, the
-         * largest free one a few bisection steps find: a corner the path
-         * wraps at its clearance takes the curve of that clearance. */
-        float lo = r, hi = 2.0f * r;
-        for (unsigned k = 0; r < r0 && k < FILLET_BISECTIONS; ++k) {
-            float mid = 0.5f * (lo + hi);
-            if (spiral_free(map, c, vx, vy, ux, uy, h_in, dth, mid, lim)) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        return lo;
-    }
-    return 0.0f;
 }
 
 static void add_piece(amr_traj_t *tr, amr_piece_kind_t kind, float x0, float y0, float h0,
@@ -212,326 +51,6 @@ static float interval_time(float ds, float v0, float v1, float a_max)
     return vs > 1e-9f ? 2.0f * ds / vs : 2.0f * sqrtf(ds / a_max);
 }
 
-/* Curvature and its slope at u along piece p (the slope of the half u is
- * in; at the peak, the first half's). */
-static void piece_curvature(const amr_piece_t *p, float u, float *k, float *dk)
-{
-    if (p->kind == AMR_PIECE_LINE) {
-        *k = 0.0f;
-        *dk = 0.0f;
-        return;
-    }
-    float lh = 0.5f * p->length;
-    if (u <= lh) {
-        *k = p->curvature * (u > 0.0f ? u : 0.0f) / lh;
-        *dk = p->curvature / lh;
-    } else {
-        float w = p->length - u;
-        *k = p->curvature * (w > 0.0f ? w : 0.0f) / lh;
-        *dk = -p->curvature / lh;
-    }
-}
-
-static uint32_t piece_at(const amr_traj_t *tr, float s);
-
-/* Curvature and slope at arc length s, on the side of s towards s + dir
- * (dir > 0: the piece or half after s; otherwise the one before). */
-static void curvature_at(const amr_traj_t *tr, float s, float dir, float *k, float *dk)
-{
-    if (tr->n_pieces == 0u) {
-        *k = *dk = 0.0f;
-        return;
-    }
-    float probe = s + (dir > 0.0f ? 1e-6f : -1e-6f) * (1.0f + fabsf(s));
-    const amr_piece_t *p = &tr->piece[piece_at(tr, probe)];
-    float dk_side;
-    float u = probe - p->s0;
-    piece_curvature(p, u, k, &dk_side);
-    *dk = dk_side;
-    /* the curvature itself is continuous: take it at s exactly */
-    float dummy;
-    u = s - p->s0;
-    if (u < 0.0f) u = 0.0f;
-    if (u > p->length) u = p->length;
-    piece_curvature(p, u, k, &dummy);
-}
-
-/* The largest |curvature| over [s_lo, s_hi]: at the ends of each piece's
- * part in it, and at a spiral's peak inside. */
-static float max_curvature(const amr_traj_t *tr, float s_lo, float s_hi)
-{
-    float kmax = 0.0f;
-    for (uint32_t i = tr->n_pieces > 0u ? piece_at(tr, s_lo) : 0u; i < tr->n_pieces; ++i) {
-        const amr_piece_t *p = &tr->piece[i];
-        if (p->s0 > s_hi) {
-            break;
-        }
-        if (p->kind == AMR_PIECE_LINE || p->s0 + p->length < s_lo) {
-            continue;
-        }
-        float a = s_lo - p->s0, b = s_hi - p->s0, k, dk;
-        a = a > 0.0f ? a : 0.0f;
-        b = b < p->length ? b : p->length;
-        float lh = 0.5f * p->length;
-        if (a <= lh && b >= lh) {
-            k = fabsf(p->curvature);
-        } else {
-            float kb;
-            piece_curvature(p, a, &k, &dk);
-            piece_curvature(p, b, &kb, &dk);
-            k = fabsf(k) > fabsf(kb) ? fabsf(k) : fabsf(kb);
-        }
-        kmax = k > kmax ? k : kmax;
-    }
-    return kmax;
-}
-
-/* The constraints of one knot interval as bounds on its acceleration u
- * linear in x = v^2 at its first knot: u >= lo_p + lo_q x, u <= up_p +
- * up_q x, and x <= xmax. */
-#define LP_MAX 48u
-typedef struct {
-    uint32_t n_lo, n_up;
-    float lo_p[LP_MAX], lo_q[LP_MAX], up_p[LP_MAX], up_q[LP_MAX];
-    float xmax;
-} lp_t;
-
-/* c_lo <= A u + B x <= c_hi, with c_lo <= 0 <= c_hi (u = x = 0 always
- * feasible). */
-static void lp_add(lp_t *lp, float A, float B, float c_lo, float c_hi)
-{
-    if (fabsf(A) < 1e-9f) {
-        if (B > 0.0f && c_hi / B < lp->xmax) lp->xmax = c_hi / B;
-        if (B < 0.0f && c_lo / B < lp->xmax) lp->xmax = c_lo / B;
-        return;
-    }
-    if (lp->n_lo >= LP_MAX || lp->n_up >= LP_MAX) {
-        return; /* not reached: lp_interval adds at most LP_MAX of each */
-    }
-    float hi = (A > 0.0f ? c_hi : c_lo) / A, lo = (A > 0.0f ? c_lo : c_hi) / A;
-    lp->up_p[lp->n_up] = hi;
-    lp->up_q[lp->n_up++] = -B / A;
-    lp->lo_p[lp->n_lo] = lo;
-    lp->lo_q[lp->n_lo++] = -B / A;
-}
-
-/* At a point of curvature k and slope dk whose x is x_first + e 2 ds u
- * (e = 0: the interval's first knot, 1: its last, between: a point
- * inside, x being linear in s): the angular
- * acceleration dk x + k u and the wheel torques (Eqs. 25-30: tau =
- * (r M u +- (2 r / L) I alpha) / 2) within their limits. */
-static void lp_point(lp_t *lp, const amr_traj_limits_t *lim, float k, float dk, float e, float ds)
-{
-    float A = k + e * 2.0f * ds * dk, B = dk;
-    lp_add(lp, A, B, -lim->alpha_max, lim->alpha_max);
-    float rm = lim->r * lim->M, ki = 2.0f * lim->r / lim->L * lim->I;
-    float t2 = 2.0f * lim->torque_max;
-    lp_add(lp, rm + ki * A, ki * B, -t2, t2);
-    lp_add(lp, rm - ki * A, -ki * B, -t2, t2);
-}
-
-/* Where the curvature's slope changes inside (s_a, s_b): the pieces'
- * starts and the spirals' peaks; at most `cap` of them, in order; returns
- * how many there are (more than cap: the caller bounds the rest). */
-static uint32_t slope_changes(const amr_traj_t *tr, float s_a, float s_b, float *at, uint32_t cap)
-{
-    uint32_t n = 0;
-    for (uint32_t i = tr->n_pieces > 0u ? piece_at(tr, s_a) : 0u; i < tr->n_pieces; ++i) {
-        const amr_piece_t *p = &tr->piece[i];
-        const float pts[2] = {p->s0, p->s0 + 0.5f * p->length};
-        for (unsigned j = 0; j < (p->kind == AMR_PIECE_SPIRAL ? 2u : 1u); ++j) {
-            if (pts[j] > s_a && pts[j] < s_b) {
-                if (n < cap) at[n] = pts[j];
-                ++n;
-            }
-        }
-        if (p->s0 > s_b) {
-            break;
-        }
-    }
-    return n;
-}
-
-/* The curvature and its slope at the fraction frac of the knot interval
- * [s_knot, s_next]: linear between its values at the interval's ends and at the
- * slope changes inside (exact for these pieces), so that it is as smooth
- * in u as u itself is precise: near s = 50 m a float arc length resolves
- * only 4e-6 m, which sampled at 1 kHz would make the turn rate jitter
- * (k(s_knot + u) rounds s_knot + u); here only the nodes round, each
- * computed the same way by both intervals that share it. */
-static void interval_curvature(const amr_traj_t *tr, float s_knot, float s_next, float frac,
-                               float *k, float *dk)
-{
-    float at[5], k0, k1, slope;
-    const float ds = s_next - s_knot, u = frac * ds; /* frac 1: exactly the next node */
-    uint32_t n = slope_changes(tr, s_knot, s_next, at, 5u);
-    if (n > 5u) {
-        curvature_at(tr, s_knot + u, 1.0f, k, dk);
-        return;
-    }
-    curvature_at(tr, s_knot, 1.0f, &k0, &slope);
-    float u0 = 0.0f;
-    for (uint32_t j = 0; j <= n; ++j) {
-        float u1 = j < n ? at[j] - s_knot : ds;
-        if (j < n) {
-            curvature_at(tr, at[j], 1.0f, &k1, &slope);
-        } else {
-            curvature_at(tr, s_next, -1.0f, &k1, &slope);
-        }
-        if (u <= u1 || j == n) {
-            float span = u1 - u0;
-            if (span > 1e-9f) {
-                *dk = (k1 - k0) / span;
-                *k = k0 + *dk * (u - u0);
-            } else {
-                *k = k1;
-                *dk = slope;
-            }
-            return;
-        }
-        u0 = u1;
-        k0 = k1;
-    }
-}
-
-/* The constraints of the interval [s_a, s_a + ds] reaching x_hi_next at
- * its end: |u| <= a_max, 0 <= x + 2 ds u <= x_hi_next, x <= x_cap, and at
- * each end and slope change (lp_point). On each stretch between them the
- * slope is constant and x = v^2 linear in s (constant u), so the angular
- * acceleration and the torques are linear in s there: their extremes are
- * at the stretch's ends. With more slope changes than
- * kept, the curvature's and the slope's ranges over the interval bound
- * every point (conservative). */
-static void lp_interval(const amr_traj_t *tr, float s_a, float ds, float x_cap, float x_hi_next,
-                        lp_t *lp)
-{
-    const amr_traj_limits_t *lim = &tr->lim;
-    lp->n_lo = lp->n_up = 0;
-    lp->xmax = x_cap;
-    lp_add(lp, 1.0f, 0.0f, -lim->a_max, lim->a_max);
-    lp_add(lp, 2.0f * ds, 1.0f, 0.0f, x_hi_next);
-    float s_b = s_a + ds, at[5], k, dk;
-    uint32_t n = slope_changes(tr, s_a, s_b, at, 5u);
-    if (n > 5u) {
-        float kmax = max_curvature(tr, s_a, s_b), dkmax = 0.0f;
-        for (uint32_t i = piece_at(tr, s_a); i < tr->n_pieces && tr->piece[i].s0 <= s_b; ++i) {
-            if (tr->piece[i].kind == AMR_PIECE_SPIRAL) {
-                float d = fabsf(tr->piece[i].curvature) / (0.5f * tr->piece[i].length);
-                dkmax = d > dkmax ? d : dkmax;
-            }
-        }
-        for (unsigned c = 0; c < 8u; ++c) {
-            lp_point(lp, lim, (c & 1u) ? kmax : -kmax, (c & 2u) ? dkmax : -dkmax,
-                     (c & 4u) ? 1.0f : 0.0f, ds);
-        }
-        return;
-    }
-    curvature_at(tr, s_a, 1.0f, &k, &dk);
-    lp_point(lp, lim, k, dk, 0.0f, ds);
-    for (uint32_t j = 0; j < n; ++j) {
-        float e = (at[j] - s_a) / ds; /* x there is x + 2 (e ds) u, exactly */
-        for (unsigned side = 0; side < 2u; ++side) {
-            curvature_at(tr, at[j], side ? 1.0f : -1.0f, &k, &dk);
-            lp_point(lp, lim, k, dk, e, ds);
-        }
-    }
-    curvature_at(tr, s_b, -1.0f, &k, &dk);
-    lp_point(lp, lim, k, dk, 1.0f, ds);
-}
-
-/* The largest x of the interval's feasible set: it contains x = 0, and
- * it is where every lower bound is below every upper one. */
-static float lp_max_x(const lp_t *lp)
-{
-    float hi = lp->xmax;
-    for (uint32_t j = 0; j < lp->n_lo; ++j) {
-        for (uint32_t k = 0; k < lp->n_up; ++k) {
-            float dq = lp->lo_q[j] - lp->up_q[k];
-            if (dq > 0.0f) {
-                float lim = (lp->up_p[k] - lp->lo_p[j]) / dq;
-                hi = lim < hi ? lim : hi;
-            }
-        }
-    }
-    return hi > 0.0f ? hi : 0.0f;
-}
-
-/* The largest feasible acceleration at x (at least the smallest). */
-static float lp_max_u(const lp_t *lp, float x)
-{
-    float up = 1e30f, lo = -1e30f;
-    for (uint32_t k = 0; k < lp->n_up; ++k) {
-        float u = lp->up_p[k] + lp->up_q[k] * x;
-        up = u < up ? u : up;
-    }
-    for (uint32_t j = 0; j < lp->n_lo; ++j) {
-        float u = lp->lo_p[j] + lp->lo_q[j] * x;
-        lo = u > lo ? u : lo;
-    }
-    return up > lo ? up : lo;
-}
-
-/* The turn in place's angular acceleration: alpha_max, or less where the
- * wheels' torque (Eqs. 28-30 at u = 0: r I alpha / L) would pass its limit. */
-static float turn_alpha(const amr_traj_limits_t *lim)
-{
-    float a_tau = lim->torque_max * lim->L / (lim->r * lim->I);
-    return a_tau < lim->alpha_max ? a_tau : lim->alpha_max;
-}
-
-/* Duration of a turn in place by |dth| under the wheel limit, w_max and
- * turn_alpha (bang-bang, or trapezoidal when the rate is capped). */
-static float turn_time(const amr_traj_limits_t *lim, float dth, float *w_peak)
-{
-    float a = fabsf(dth), alpha = turn_alpha(lim);
-    float wmax = 2.0f * lim->wheel_max / lim->L;
-    if (lim->w_max < wmax) wmax = lim->w_max;
-    float wp = sqrtf(a * alpha);
-    if (wp <= wmax) {
-        *w_peak = wp;
-        return 2.0f * wp / alpha;
-    }
-    *w_peak = wmax;
-    return a / wmax + wmax / alpha;
-}
-
-/* The speed profile of one leg (knots lg->knot0 ..): x_cap at each knot
- * from the curvature within one knot (curvature_speed) and the sample
- * check's caps; then TOPP-RA's passes: backward, the largest x from which
- * the leg can still stop at its end (stored in v); forward from rest, the
- * largest feasible acceleration that stays within it. */
-static void leg_profile(amr_traj_t *tr, const amr_leg_t *lg)
-{
-    const uint32_t nk = lg->n_knots;
-    float *v = &tr->v[lg->knot0];
-    const uint16_t *cap = &tr->cap[lg->knot0];
-    lp_t lp;
-    for (uint32_t i = 0; i < nk; ++i) { /* x caps, kept in t for now */
-        float s = lg->s_begin + lg->ds * (float)i;
-        float vc = curvature_speed(&tr->lim, max_curvature(tr, s - lg->ds, s + lg->ds));
-        float vcap = tr->lim.v_max * (float)cap[i] / 65535.0f;
-        if (cap[i] != 0u && vcap < vc) vc = vcap;
-        tr->t[lg->knot0 + i] = vc * vc;
-    }
-    v[nk - 1] = 0.0f;
-    for (uint32_t i = nk - 1; i-- > 0;) {
-        float s = lg->s_begin + lg->ds * (float)i;
-        lp_interval(tr, s, lg->ds, tr->t[lg->knot0 + i], v[i + 1], &lp);
-        v[i] = lp_max_x(&lp);
-    }
-    float x = 0.0f;
-    for (uint32_t i = 0; i + 1 < nk; ++i) {
-        float s = lg->s_begin + lg->ds * (float)i;
-        float x_next_hi = v[i + 1];
-        lp_interval(tr, s, lg->ds, tr->t[lg->knot0 + i], x_next_hi, &lp);
-        float xn = x + 2.0f * lg->ds * lp_max_u(&lp, x);
-        xn = xn < x_next_hi ? xn : x_next_hi;
-        v[i] = sqrtf(x);
-        x = xn > 0.0f ? xn : 0.0f;
-    }
-    v[nk - 1] = 0.0f;
-}
-
 static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float *turn, uint32_t n_legs)
 {
     const amr_traj_limits_t *lim = &tr->lim;
@@ -553,7 +72,7 @@ static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float
         lg->n_knots = nk;
         lg->s_begin = s_begin;
         lg->ds = leg_len[k] / (float)(nk - 1u);
-        leg_profile(tr, lg);
+        amr_traj_leg_profile(tr, lg);
         const float *v = &tr->v[lg->knot0];
         float *tt = &tr->t[lg->knot0];
         lg->t_begin = t;
@@ -564,7 +83,7 @@ static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float
         lg->t_end = tt[nk - 1];
         float wp;
         lg->turn_after = turn[k];
-        lg->turn_duration = turn[k] != 0.0f ? turn_time(lim, turn[k], &wp) : 0.0f;
+        lg->turn_duration = turn[k] != 0.0f ? amr_traj_turn_time(lim, turn[k], &wp) : 0.0f;
         t = lg->t_end + lg->turn_duration;
         tr->n_knots += nk;
         s_begin += leg_len[k];
@@ -767,8 +286,6 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
     return time_and_check_chords(tr, map, c, &legs);
 }
 
-static uint32_t piece_at(const amr_traj_t *tr, float s);
-
 void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *heading,
                     float *curvature)
 {
@@ -781,7 +298,7 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
     }
     /* the last piece with s0 <= s (piece 0 before the start): s0 never
      * decreases, so a binary search finds what a scan from 0 would */
-    const amr_piece_t *p = &tr->piece[piece_at(tr, s)];
+    const amr_piece_t *p = &tr->piece[amr_traj_piece_at(tr, s)];
     float u = s - p->s0;
     if (u < 0.0f) u = 0.0f;
     if (u > p->length) u = p->length;
@@ -793,15 +310,90 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
         return;
     }
     float lh = 0.5f * p->length, dk;
-    spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, x, y);
-    *heading = amr_wrap_pi(p->heading0 + spiral_turned(p->curvature, lh, u));
-    piece_curvature(p, u, curvature, &dk);
+    amr_traj_spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, x, y);
+    *heading = amr_wrap_pi(p->heading0 + amr_traj_spiral_turned(p->curvature, lh, u));
+    amr_traj_piece_curvature(p, u, curvature, &dk);
+}
+
+/* The reference at time t moving along leg lg. */
+static void sample_moving(const amr_traj_t *tr, const amr_leg_t *lg, float t, amr_traj_ref_t *ref)
+{
+    float k;
+    /* moving along the leg: find the knot interval */
+    const float *tt = &tr->t[lg->knot0], *v = &tr->v[lg->knot0];
+    uint32_t lo = 0, hi = lg->n_knots - 1;
+    while (hi - lo > 1) {
+        uint32_t mid = (lo + hi) / 2;
+        if (tt[mid] <= t) lo = mid; else hi = mid;
+    }
+    float tau = t - tt[lo];
+    float dt = tt[hi] - tt[lo];
+    if (tau > dt) tau = dt;
+    float acc = (v[hi] * v[hi] - v[lo] * v[lo]) / (2.0f * lg->ds);
+    float s, vel;
+    if (v[lo] + v[hi] > 1e-9f && dt > 0.0f) {
+        /* constant acceleration, by the fraction of the interval's
+         * stored duration: continuous where two intervals meet
+         * although the knots' times are rounded floats */
+        float phi = tau / dt, dv = v[hi] - v[lo];
+        s = 2.0f * lg->ds * phi * (v[lo] + 0.5f * dv * phi) / (v[lo] + v[hi]);
+        vel = v[lo] + dv * phi;
+        acc = dv / dt;
+    } else { /* 0 -> 0 over ds: triangle at a_max */
+        float a = tr->lim.a_max, half = 0.5f * dt;
+        s = tau <= half ? 0.5f * a * tau * tau : lg->ds - 0.5f * a * (dt - tau) * (dt - tau);
+        vel = tau <= half ? a * tau : a * (dt - tau);
+    }
+    if (s > lg->ds) s = lg->ds;
+    if (vel < 0.0f) vel = 0.0f; /* rounding at the end of a braking interval */
+    ref->s = lg->s_begin + lg->ds * (float)lo + s;
+    amr_traj_point(tr, ref->s, &ref->x, &ref->y, &ref->theta, &k);
+    float dk = 0.0f;
+    amr_traj_interval_curvature(tr, lg->s_begin + lg->ds * (float)lo,
+                       lg->s_begin + lg->ds * (float)(lo + 1u), s / lg->ds, &k, &dk);
+    ref->v = vel;
+    ref->w = k * vel;
+    ref->a = v[lo] + v[hi] > 1e-9f && dt > 0.0f
+                 ? acc
+                 : (tau <= 0.5f * dt ? tr->lim.a_max : -tr->lim.a_max);
+    ref->kappa = k;
+    ref->dkappa = dk;
+    ref->alpha = dk * vel * vel + k * ref->a;
+}
+
+/* The reference at time t turning in place at the end of leg lg. */
+static void sample_turning(const amr_traj_t *tr, const amr_leg_t *lg, float t, amr_traj_ref_t *ref)
+{
+    float k;
+    /* turning in place at the leg's end */
+    float send = lg->s_begin + lg->ds * (float)(lg->n_knots - 1);
+    ref->s = send;
+    amr_traj_point(tr, send - 1e-6f, &ref->x, &ref->y, &ref->theta, &k);
+    float wp;
+    float T = amr_traj_turn_time(&tr->lim, lg->turn_after, &wp);
+    float tau = t - lg->t_end, a = amr_traj_turn_alpha(&tr->lim);
+    float sgn = lg->turn_after > 0.0f ? 1.0f : -1.0f;
+    float ramp = wp / a, ang, w;
+    if (tau < ramp) {
+        ang = 0.5f * a * tau * tau;
+        w = a * tau;
+    } else if (tau < T - ramp) {
+        ang = 0.5f * a * ramp * ramp + wp * (tau - ramp);
+        w = wp;
+    } else {
+        float r = T - tau;
+        ang = fabsf(lg->turn_after) - 0.5f * a * r * r;
+        w = a * r;
+    }
+    ref->theta = amr_wrap_pi(ref->theta + sgn * ang);
+    ref->w = sgn * w;
+    ref->v = 0.0f;
+    ref->alpha = tau < ramp ? sgn * a : (tau < T - ramp ? 0.0f : -sgn * a);
 }
 
 void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref)
 {
     memset(ref, 0, sizeof *ref);
-    float k;
     if (tr->n_legs == 0) {
         ref->x = tr->piece[0].x0;
         ref->y = tr->piece[0].y0;
@@ -817,82 +409,18 @@ void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref)
     }
     for (uint32_t j = 0; j < tr->n_legs; ++j) {
         const amr_leg_t *lg = &tr->leg[j];
-        bool last = j + 1 == tr->n_legs;
-        if (t <= lg->t_end || last) {
-            /* moving along the leg: find the knot interval */
-            const float *tt = &tr->t[lg->knot0], *v = &tr->v[lg->knot0];
-            uint32_t lo = 0, hi = lg->n_knots - 1;
-            while (hi - lo > 1) {
-                uint32_t mid = (lo + hi) / 2;
-                if (tt[mid] <= t) lo = mid; else hi = mid;
-            }
-            float tau = t - tt[lo];
-            float dt = tt[hi] - tt[lo];
-            if (tau > dt) tau = dt;
-            float acc = (v[hi] * v[hi] - v[lo] * v[lo]) / (2.0f * lg->ds);
-            float s, vel;
-            if (v[lo] + v[hi] > 1e-9f && dt > 0.0f) {
-                /* constant acceleration, by the fraction of the interval's
-                 * stored duration: continuous where two intervals meet
-                 * although the knots' times are rounded floats */
-                float phi = tau / dt, dv = v[hi] - v[lo];
-                s = 2.0f * lg->ds * phi * (v[lo] + 0.5f * dv * phi) / (v[lo] + v[hi]);
-                vel = v[lo] + dv * phi;
-                acc = dv / dt;
-            } else { /* 0 -> 0 over ds: triangle at a_max */
-                float a = tr->lim.a_max, half = 0.5f * dt;
-                s = tau <= half ? 0.5f * a * tau * tau : lg->ds - 0.5f * a * (dt - tau) * (dt - tau);
-                vel = tau <= half ? a * tau : a * (dt - tau);
-            }
-            if (s > lg->ds) s = lg->ds;
-            if (vel < 0.0f) vel = 0.0f; /* rounding at the end of a braking interval */
-            ref->s = lg->s_begin + lg->ds * (float)lo + s;
-            amr_traj_point(tr, ref->s, &ref->x, &ref->y, &ref->theta, &k);
-            float dk = 0.0f;
-            interval_curvature(tr, lg->s_begin + lg->ds * (float)lo,
-                               lg->s_begin + lg->ds * (float)(lo + 1u), s / lg->ds, &k, &dk);
-            ref->v = vel;
-            ref->w = k * vel;
-            ref->a = v[lo] + v[hi] > 1e-9f && dt > 0.0f
-                         ? acc
-                         : (tau <= 0.5f * dt ? tr->lim.a_max : -tr->lim.a_max);
-            ref->kappa = k;
-            ref->dkappa = dk;
-            ref->alpha = dk * vel * vel + k * ref->a;
+        if (t <= lg->t_end || j + 1 == tr->n_legs) {
+            sample_moving(tr, lg, t, ref);
             return;
         }
         if (t < lg->t_end + lg->turn_duration) {
-            /* turning in place at the leg's end */
-            float send = lg->s_begin + lg->ds * (float)(lg->n_knots - 1);
-            ref->s = send;
-            amr_traj_point(tr, send - 1e-6f, &ref->x, &ref->y, &ref->theta, &k);
-            float wp;
-            float T = turn_time(&tr->lim, lg->turn_after, &wp);
-            float tau = t - lg->t_end, a = turn_alpha(&tr->lim);
-            float sgn = lg->turn_after > 0.0f ? 1.0f : -1.0f;
-            float ramp = wp / a, ang, w;
-            if (tau < ramp) {
-                ang = 0.5f * a * tau * tau;
-                w = a * tau;
-            } else if (tau < T - ramp) {
-                ang = 0.5f * a * ramp * ramp + wp * (tau - ramp);
-                w = wp;
-            } else {
-                float r = T - tau;
-                ang = fabsf(lg->turn_after) - 0.5f * a * r * r;
-                w = a * r;
-            }
-            ref->theta = amr_wrap_pi(ref->theta + sgn * ang);
-            ref->w = sgn * w;
-            ref->v = 0.0f;
-            ref->alpha = tau < ramp ? sgn * a : (tau < T - ramp ? 0.0f : -sgn * a);
+            sample_turning(tr, lg, t, ref);
             return;
         }
     }
 }
 
-/* Index of the last piece with s0 <= s, or 0. */
-static uint32_t piece_at(const amr_traj_t *tr, float s)
+uint32_t amr_traj_piece_at(const amr_traj_t *tr, float s)
 {
     uint32_t i = 0, hi = tr->n_pieces;
     while (hi - i > 1u) {
@@ -906,50 +434,6 @@ static uint32_t piece_at(const amr_traj_t *tr, float s)
     return i;
 }
 
-/* Nearest point of a spiral piece to (x, y): the nearest vertex of its
- * inscribed polyline (8 chords), then Newton on (P(u) - X) . T(u) = 0
- * (derivative 1 + k (P - X) . N); the ends as candidates too. */
-static float spiral_distance(const amr_piece_t *p, float x, float y)
-{
-    const float lh = 0.5f * p->length, h = p->length / 8.0f;
-    float px = p->x0, py = p->y0, best = amr_normf(x - px, y - py), u = 0.0f;
-    for (unsigned k = 0; k < 8u; ++k) {
-        float dx, dy;
-        spiral_move(p->heading0, p->curvature, lh, h * (float)k, h * (float)(k + 1u), &dx, &dy);
-        px += dx;
-        py += dy;
-        float d = amr_normf(x - px, y - py);
-        if (d < best) {
-            best = d;
-            u = h * (float)(k + 1u);
-        }
-    }
-    for (unsigned it = 0; it < 4u; ++it) {
-        float qx, qy, k, dk;
-        spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, &qx, &qy);
-        float hd = p->heading0 + spiral_turned(p->curvature, lh, u);
-        float tx = amr_cosf(hd), ty = amr_sinf(hd);
-        piece_curvature(p, u, &k, &dk);
-        float ex = qx - x, ey = qy - y;
-        float f = ex * tx + ey * ty, df = 1.0f + k * (-ex * ty + ey * tx);
-        float d = amr_normf(ex, ey);
-        if (d < best) best = d;
-        if (!(df > 0.1f)) {
-            break; /* near a centre of curvature: keep the best found */
-        }
-        float un = u - f / df;
-        un = un < 0.0f ? 0.0f : (un > p->length ? p->length : un);
-        if (fabsf(un - u) < 1e-7f) {
-            break;
-        }
-        u = un;
-    }
-    float qx, qy;
-    spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, &qx, &qy);
-    float d = amr_normf(qx - x, qy - y);
-    return d < best ? d : best;
-}
-
 static float piece_distance(const amr_piece_t *p, float x, float y)
 {
     if (p->kind == AMR_PIECE_LINE) {
@@ -958,7 +442,7 @@ static float piece_distance(const amr_piece_t *p, float x, float y)
         t = t < 0.0f ? 0.0f : (t > p->length ? p->length : t);
         return amr_normf(x - (p->x0 + t * ux), y - (p->y0 + t * uy));
     }
-    return spiral_distance(p, x, y);
+    return amr_traj_spiral_distance(p, x, y);
 }
 
 static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t first, uint32_t last)
@@ -995,29 +479,5 @@ float amr_traj_distance_near(const amr_traj_t *tr, float x, float y, float s_lo,
     if (tr->n_pieces == 0u) {
         return distance_over(tr, x, y, 0u, 0u);
     }
-    return distance_over(tr, x, y, piece_at(tr, s_lo), piece_at(tr, s_hi));
-}
-
-void amr_traj_accel_range(const amr_traj_t *tr, float s, float v, float *lo, float *hi)
-{
-    lp_t lp;
-    lp.n_lo = lp.n_up = 0;
-    lp.xmax = 1e30f;
-    lp_add(&lp, 1.0f, 0.0f, -tr->lim.a_max, tr->lim.a_max);
-    for (unsigned side = 0; side < 2u; ++side) {
-        float k, dk;
-        curvature_at(tr, s, side ? 1.0f : -1.0f, &k, &dk);
-        lp_point(&lp, &tr->lim, k, dk, 0.0f, 0.0f);
-    }
-    float x = v * v, up = 1e30f, dn = -1e30f;
-    for (uint32_t k = 0; k < lp.n_up; ++k) {
-        float u = lp.up_p[k] + lp.up_q[k] * x;
-        up = u < up ? u : up;
-    }
-    for (uint32_t j = 0; j < lp.n_lo; ++j) {
-        float u = lp.lo_p[j] + lp.lo_q[j] * x;
-        dn = u > dn ? u : dn;
-    }
-    *lo = dn;
-    *hi = up;
+    return distance_over(tr, x, y, amr_traj_piece_at(tr, s_lo), amr_traj_piece_at(tr, s_hi));
 }

@@ -89,6 +89,8 @@ def metrics(c: Commands, ts: float, lim: dict) -> dict:
     bad = (over(c.v, lim["v_max"]) | over(acc, lim["a_max"]) | over(c.w, lim["w_max"])
            | over(alpha, lim["alpha_max"]) | over(c.v_r, lim["wheel_max"])
            | over(c.v_l, lim["wheel_max"]))
+    if "wheel_torque_max" in lim:  # each wheel's torque (Eqs. 29-30), the robot's limit
+        bad |= over(np.maximum(np.abs(c.tau_r), np.abs(c.tau_l)), lim["wheel_torque_max"])
     return {"max_angular_acceleration": float(np.abs(alpha).max()),
             "max_linear_acceleration": float(np.abs(acc).max()),
             "max_jerk": float(np.abs(jerk).max()),
@@ -128,7 +130,7 @@ def test_case_a_metrics_match_the_log(amr_sim, tmp_path):
                                            "alpha_max": 2.0, "wheel_max": 0.6,
                                            "wheel_hw_max": 1.0, "force_max": 1.13 * 0.5,
                                            "torque_max": 0.36 * 2.0,
-                                           "wheel_torque_max": (0.035 * 0.565 + 0.28 * 0.72) / 2,
+                                           "wheel_torque_max": 1.0,  # robots/paper.yaml's
                                            "ts": 0.2, "tolerance": 1e-3})
     check_against_log(out, read_commands(log)[0])
 

@@ -91,7 +91,7 @@ def test_paper_yaml_is_the_builtin_bit_for_bit(amr_sim: str) -> None:
     assert explicit["robot_model"]["file"] == PAPER
     assert strip(default) == strip(explicit)
     assert echoed(default) == echoed(explicit) == yaml_values(PAPER)
-    assert default["robot_model"]["not_enforced"] == ["angular_speed", "wheel_torque", "jerk"]
+    assert default["robot_model"]["not_enforced"] == ["jerk"]
 
 
 def test_scenario_default_and_paper_identical(amr_sim: str) -> None:

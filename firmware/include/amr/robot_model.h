@@ -7,11 +7,12 @@
  * amr_traj_limits_default, so a configuration given this model is the
  * default configuration, bit for bit.
  *
- * Applied now: the body (plant, inverse dynamics, separation), v_max,
- * a_max, wheel_max, alpha_max (the reference and the planner's energy
- * term). Recorded and checked, not yet enforced by the reference:
- * w_max, torque_max, jerk_max (issue 15); the reference turns at most at
- * 2 wheel_max / L, which w_max may not exceed. */
+ * Applied: the body (plant, inverse dynamics, separation, the wheel
+ * torques of the reference's profile), v_max, a_max, wheel_max, alpha_max,
+ * w_max and torque_max (the reference's speed profile, trajectory.h; the
+ * planner's energy term takes v_max, a_max, alpha_max). Recorded and
+ * checked, not enforced: jerk_max (the profile's acceleration steps at its
+ * knots). w_max may not exceed 2 wheel_max / L. */
 #ifndef AMR_ROBOT_MODEL_H
 #define AMR_ROBOT_MODEL_H
 
@@ -24,11 +25,11 @@ typedef struct {
     amr_robot_params_t body; /* r, L, M, I */
     float v_max;             /* m/s, platform speed */
     float a_max;             /* m/s^2, platform acceleration */
-    float w_max;             /* rad/s, platform angular speed (not yet enforced) */
+    float w_max;             /* rad/s, platform angular speed */
     float alpha_max;         /* rad/s^2, angular acceleration (turning in place) */
     float wheel_max;         /* m/s, each wheel's rim speed */
-    float torque_max;        /* N m, each wheel (not yet enforced) */
-    float jerk_max;          /* m/s^3, platform jerk; 0: no limit (not yet enforced) */
+    float torque_max;        /* N m, each wheel (Eqs. 29-30) */
+    float jerk_max;          /* m/s^3, platform jerk; 0: no limit (recorded, not enforced) */
 } amr_robot_model_t;
 
 /* The paper's robot (r 0.035 m, L 0.25 m, M 1.13 kg, I 0.36 kg m^2) with
