@@ -29,6 +29,8 @@ static void drive_json(json_t *o, const sim_robot_t *r)
     jset(o, "replans", json_integer(m->replans));
     jset(o, "blocked_replans", json_integer(m->blocked_replans));
     jset(o, "peer_holds", json_integer(m->peer_holds));
+    jset(o, "braked_stops", json_integer(m->brake.stops));
+    jset(o, "immediate_stops", json_integer(m->immediate_stops));
     jset(o, "peer_reports_rejected", json_integer(m->peers.rejected));
     jset(o, "peer_stale_periods", json_integer(m->peers.stale_periods));
     jset(o, "arrived_short", json_boolean(m->arrived_short));

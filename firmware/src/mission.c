@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "amr/aside.h"
+#include "amr/brake.h"
 #include "amr/collide.h"
 #include "amr/mathf.h"
 #include "mission_telemetry.h"
@@ -87,6 +88,10 @@ amr_err_t amr_mission_init(amr_mission_t *m, hal_ctx_t *hal, const amr_mission_c
     m->sched_failures = 0;
     m->sched_waits = 0;
     m->rejected_logged = 0;
+    memset(&m->brake, 0, sizeof m->brake);
+    amr_brake_reset(&m->brake);
+    m->immediate_stops = 0;
+    m->stop_pending = 0;
     m->cfg.peer_guard.ts = m->cfg.limits.ts;
     m->cfg.peer_guard.own_id = cfg->robot_id;
     amr_err_t err = amr_peer_guard_init(&m->peers, &m->cfg.peer_guard);
@@ -117,6 +122,7 @@ amr_err_t amr_mission_set_goal(amr_mission_t *m, float x, float y)
     m->arrived_short = false;
     m->aside = AMR_MISSION_ASIDE_NONE;
     m->arrived_aside = false;
+    m->stop_pending = 0;
     set_state(m, AMR_MISSION_PLAN, "goal set: plan");
     return AMR_OK;
 }
@@ -135,11 +141,14 @@ static void send(amr_mission_t *m, const amr_wheel_cmd_t *c)
  * logged is the one sent: at rest, with the accelerations of the step to
  * rest from the last command, (0 - v) / Ts and (0 - w) / Ts; a second stop
  * in the same period keeps them (amr_mission_step clears them when a
- * period begins at rest). */
+ * period begins at rest). A stop beyond a_max or alpha_max (not braked to
+ * rest by the governor: a safety stop, a fault) is counted. */
 static void stop(amr_mission_t *m)
 {
     const float ts = m->cfg.limits.ts;
     float acc_lin = m->cmd.acc_lin, acc_ang = m->cmd.acc_ang;
+    m->immediate_stops += amr_mission_stop_breaks_limits(m) ? 1u : 0u;
+    amr_brake_reset(&m->brake); /* resumes from rest, governed */
     if (m->cmd.v != 0.0f || m->cmd.w != 0.0f) {
         acc_lin = -m->cmd.v / ts;
         acc_ang = -m->cmd.w / ts;
@@ -154,6 +163,7 @@ static void stop(amr_mission_t *m)
 static void fault(amr_mission_t *m, amr_err_t why)
 {
     m->fault = why;
+    m->stop_pending = 0;
     stop(m);
     set_state(m, AMR_MISSION_FAULT, amr_err_str(why));
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_FAULT, (int16_t)why, amr_err_str(why));
@@ -205,6 +215,8 @@ static void plan(amr_mission_t *m, const hal_pose_t *pose)
     m->t = 0.0f;
     m->t_total = 0.0f;
     m->aligned = false;
+    m->stop_pending = 0;
+    amr_brake_reset(&m->brake);
     amr_tracker_reset(&m->tracker);
     /* timed (and shared) in the first period of tracking, from the pose
      * it starts from */
@@ -233,12 +245,33 @@ static void replan(amr_mission_t *m, int16_t code, const char *why)
     amr_mission_pub_event(m, AMR_MSGS_EVENT_T_REPLAN, code, "replan from here");
 }
 
+/* A replan (or moving aside: code AMR_MISSION_EV_ASIDE) once at rest:
+ * while tracking and moving, the governor brakes along the path first
+ * (stop_pending); true when it happened now (the step ends here). */
+static bool replan_soon(amr_mission_t *m, int16_t code, const char *why)
+{
+    if (m->state == AMR_MISSION_TRACK && !amr_brake_at_rest(&m->brake)) {
+        m->stop_pending = code;
+        return false;
+    }
+    m->stop_pending = 0;
+    if (code != AMR_MISSION_EV_ASIDE) {
+        replan(m, code, why);
+        return true;
+    }
+    stop(m);
+    amr_mission_pub_event(m, AMR_MSGS_EVENT_T_REPLAN, AMR_MISSION_EV_ASIDE, "move aside for a peer");
+    set_state(m, AMR_MISSION_PLAN, "move aside");
+    return true;
+}
+
 /* --- fleet (docs/fleet.md) and map updates --- */
 typedef enum { PEER_GO = 0, PEER_HOLD, PEER_SHORT, PEER_YIELD_STILL } peer_rule_t;
 
 /* What the peers allow for the step from here to next: go, hold (wait
  * where we are), or stop short of a goal a parked peer occupies. */
-static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr_traj_ref_t *next)
+static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr_traj_ref_t *next,
+                             const amr_traj_ref_t *ahead)
 {
     const amr_mission_config_t *cfg = &m->cfg;
     const float ts = hal_period_s(m->hal);
@@ -266,10 +299,13 @@ static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr
         if (!(d_next < d_now)) {
             continue; /* not closing in on it */
         }
+        /* kept at the point where braking from the step would end too */
+        float d_stop = amr_distf(ahead->x, ahead->y, p->x + 2.0f * ux, p->y + 2.0f * uy);
+        d_stop = d_stop < d_next ? d_stop : d_next;
         bool parked = p->state != (int8_t)AMR_MISSION_PLAN && p->state != (int8_t)AMR_MISSION_TRACK;
         bool still_higher =
             !parked && reach == 0.0f && p->id < cfg->robot_id && fabsf(p->v) < 1e-3f;
-        if (d_next < keep + reach) {
+        if (d_stop < keep + reach) {
             if (parked && amr_distf(p->x, p->y, m->goal[0], m->goal[1]) < keep) {
                 return PEER_SHORT;
             }
@@ -285,29 +321,6 @@ static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr
     /* held only by robots of higher priority that stand still: they may be
      * held by us (a deadlock) */
     return rule == PEER_HOLD && !other ? PEER_YIELD_STILL : rule;
-}
-
-bool amr_mission_path_free(const amr_traj_t *tr, const amr_map_t *map, float c, float x,
-                           float y, float t, float ts)
-{
-    if (!(ts > 0.0f)) {
-        return false;
-    }
-    float px = x, py = y;
-    uint32_t steps = (uint32_t)((tr->duration - t) / ts) + 2u;
-    for (uint32_t k = 0; k <= steps; ++k) {
-        amr_traj_ref_t r;
-        amr_traj_sample(tr, t + (float)k * ts, &r);
-        if (!amr_segment_free(map, px, py, r.x, r.y, c)) {
-            return false;
-        }
-        px = r.x;
-        py = r.y;
-        if (r.done) {
-            break;
-        }
-    }
-    return true;
 }
 
 /* The tracker's command from pose towards next (now: the reference the
@@ -339,6 +352,9 @@ static bool arrived_or_lost(amr_mission_t *m, const amr_pose_t *here, const amr_
     } else {
         amr_traj_sample(&m->traj, m->t - (float)m->tracker.delay * ts, &acted);
     }
+    if (m->stop_pending != 0 && amr_brake_at_rest(&m->brake)) {
+        return replan_soon(m, m->stop_pending, amr_mission_pending_why(m->stop_pending));
+    }
     if (m->aligned && acted.done && amr_normf(ex, ey) <= m->cfg.goal_tolerance) {
         stop(m);
         if (m->aside == AMR_MISSION_ASIDE_GOING) {
@@ -352,12 +368,10 @@ static bool arrived_or_lost(amr_mission_t *m, const amr_pose_t *here, const amr_
     if (m->cfg.replan_drift > 0.0f &&
         amr_traj_distance_near(&m->traj, here->x, here->y, now->s - AMR_MISSION_DRIFT_WINDOW,
                                now->s + AMR_MISSION_DRIFT_WINDOW) > m->cfg.replan_drift) {
-        replan(m, AMR_MISSION_EV_DRIFT, "drifted from the reference");
-        return true;
+        return replan_soon(m, AMR_MISSION_EV_DRIFT, amr_mission_pending_why(AMR_MISSION_EV_DRIFT));
     }
     if (m->t_total > m->traj.duration + m->cfg.timeout_s) {
-        replan(m, AMR_MISSION_EV_TIMEOUT, "goal not reached in time");
-        return true;
+        return replan_soon(m, AMR_MISSION_EV_TIMEOUT, amr_mission_pending_why(AMR_MISSION_EV_TIMEOUT));
     }
     return false;
 }
@@ -376,7 +390,7 @@ static bool back_off(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t 
     } while (t_back > 0.0f && s_now - back.s < AMR_MISSION_RETREAT_STEP);
     t_back = t_back > 0.0f ? t_back : 0.0f;
     amr_traj_sample(&m->traj, t_back, &back);
-    peer_rule_t r2 = peer_rule(m, here, &back);
+    peer_rule_t r2 = peer_rule(m, here, &back, &back);
     if (r2 != PEER_GO && r2 != PEER_YIELD_STILL) {
         return false;
     }
@@ -388,45 +402,46 @@ static bool back_off(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t 
 }
 
 /* Aligned: the reference advances by one period unless the robot lags
- * behind it (it waits), and the peers' rules apply to the step to *next;
- * true when the step ends here (backed off, holding, or arrived short of a
- * goal a peer occupies). */
+ * behind it (it waits), and the peers' rules apply to the step to *next
+ * and to where braking from it would end; a hold, a timed wait or a
+ * pending replan brakes along the path (amr_brake_step) and a free step
+ * resumes; true when the step ends here (backed off, at rest braked, or
+ * arrived short of a goal a peer occupies). */
 static bool advance(amr_mission_t *m, const amr_pose_t *here, const amr_pose_t *pose,
                     const amr_traj_ref_t *now, float ts, amr_traj_ref_t *next)
 {
-    if (amr_mission_schedule_waits(m)) {
-        /* its timing waits here for a robot of higher priority */
-        m->t_total -= ts;
-        stop(m);
-        return true;
-    }
+    bool waits = amr_mission_schedule_waits(m); /* its timing waits for a robot of higher priority */
     float lag = amr_distf(pose->x, pose->y, now->x, now->y);
-    float t_before = m->t;
-    if (now->done) {
-        m->t += ts;
-    } else if (!(m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error)) {
-        /* slowed down while the tracker sees lost commands (time scaling;
-         * the time slowed is not counted against the timeout) */
+    float t_before = m->t, step = ts;
+    if (!now->done) {
+        /* lagging behind: the reference waits; slowed down while the
+         * tracker sees lost commands (time scaling; the time slowed is not
+         * counted against the timeout) */
         float scale = amr_tracker_time_scale(&m->tracker);
-        m->t += scale * ts;
-        m->t_total -= (1.0f - scale) * ts;
+        step = m->cfg.hold_error > 0.0f && lag > m->cfg.hold_error ? 0.0f : scale * ts;
+        m->t_total -= step > 0.0f ? (1.0f - scale) * ts : 0.0f;
     }
-    amr_mission_sample_ref(m, m->t, next);
-    peer_rule_t rule = peer_rule(m, here, next);
+    amr_mission_sample_ref(m, t_before + step, next);
+    amr_traj_ref_t ahead;
+    amr_brake_ahead(&m->traj, next->s, next->v, ts, &ahead);
+    peer_rule_t rule = peer_rule(m, here, next, &ahead);
     m->stalled = rule == PEER_YIELD_STILL ? m->stalled + 1u : 0u;
     if (m->stalled >= AMR_MISSION_STALL_PERIODS && t_before > 0.0f &&
-        back_off(m, here, pose, now, t_before, ts)) {
+        amr_brake_at_rest(&m->brake) && back_off(m, here, pose, now, t_before, ts)) {
         return true;
     }
-    if (rule == PEER_GO) {
-        return false;
+    bool brake = rule != PEER_GO || waits || m->stop_pending != 0;
+    m->peer_holds += rule != PEER_GO ? 1u : 0u;
+    float dt = amr_brake_step(&m->brake, &m->traj, t_before, step, brake, ts);
+    m->t = t_before + dt;
+    m->t_total -= step - dt; /* the time waited does not count against the timeout */
+    if (dt != step) {
+        amr_mission_sample_ref(m, m->t, next);
     }
-    /* wait where we are (the reference waits too; the time waited does
-     * not count against the timeout) */
-    m->t = t_before;
-    m->t_total -= ts;
-    m->peer_holds++;
-    stop(m);
+    if (!brake || !amr_brake_at_rest(&m->brake)) {
+        return false; /* the command of the step (braking, or on) */
+    }
+    stop(m); /* at rest: wait where we are */
     if (rule == PEER_SHORT) {
         m->arrived_short = true;
         set_state(m, AMR_MISSION_ARRIVED, "arrived short of a goal a peer occupies");
@@ -513,9 +528,7 @@ static void consider_aside(amr_mission_t *m, const hal_pose_t *pose)
     m->aside = AMR_MISSION_ASIDE_GOING;
     m->aside_for = yield_to;
     m->asides++;
-    stop(m);
-    amr_mission_pub_event(m, AMR_MSGS_EVENT_T_REPLAN, AMR_MISSION_EV_ASIDE, "move aside for a peer");
-    set_state(m, AMR_MISSION_PLAN, "move aside");
+    (void)replan_soon(m, AMR_MISSION_EV_ASIDE, NULL); /* braked to rest first */
 }
 
 /* At the refuge: wait until the peer is parked, or its remaining path is
@@ -593,12 +606,12 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
     }
     amr_traj_ref_t next;
     m->t_total += ts;
+    float turn = 0.0f;
     if (!m->aligned) {
         /* Turn in place to the trajectory's initial heading first. */
         amr_traj_sample(&m->traj, 0.0f, &next);
-        if (fabsf(amr_wrap_pi(next.theta - pose.theta)) <= m->cfg.align_tolerance) {
-            m->aligned = true;
-        }
+        turn = amr_wrap_pi(next.theta - pose.theta);
+        m->aligned = fabsf(turn) <= m->cfg.align_tolerance;
     }
     if (m->sched_mode == AMR_MISSION_SCHED_NONE) {
         amr_mission_schedule(m, pose.theta, true);
@@ -616,10 +629,15 @@ static void track(amr_mission_t *m, const hal_pose_t *hp)
         }
     } else {
         /* turning in place to the start heading: a pure turn (a noisy
-         * position must not make the robot chase chords round the start) */
-        next.x = pose.x;
-        next.y = pose.y;
-        now = next;
+         * position must not make the robot chase chords round the start)
+         * under alpha_max and w_max (mission_brake.c) */
+        amr_wheel_cmd_t c;
+        if (amr_tracker_command(&m->tracker, 0.0f, amr_mission_align_rate(m, turn), &c) != AMR_OK) {
+            fault(m, AMR_ERR_ARG);
+            return;
+        }
+        send(m, &c);
+        return;
     }
     command_towards(m, &pose, &now, &next);
 }
@@ -652,8 +670,15 @@ amr_mission_state_t amr_mission_step(amr_mission_t *m)
     case AMR_MISSION_TRACK:
         if (map_changed && !amr_mission_path_free(&m->traj, m->cfg.plan.map, m->cfg.plan.clearance,
                                                   pose.x, pose.y, m->t, hal_period_s(m->hal))) {
-            m->blocked_replans++;
-            replan(m, AMR_MISSION_EV_BLOCKED, "the path ahead is blocked: replan");
+            /* braked along the path when that stays free, else at once */
+            m->blocked_replans += m->stop_pending != AMR_MISSION_EV_BLOCKED ? 1u : 0u;
+            if (!amr_mission_brake_free(m, pose.x, pose.y)) {
+                m->stop_pending = 0;
+                replan(m, AMR_MISSION_EV_BLOCKED, amr_mission_pending_why(AMR_MISSION_EV_BLOCKED));
+            } else if (!replan_soon(m, AMR_MISSION_EV_BLOCKED,
+                                    amr_mission_pending_why(AMR_MISSION_EV_BLOCKED))) {
+                track(m, &pose);
+            }
         } else {
             track(m, &pose);
         }

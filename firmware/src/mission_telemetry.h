@@ -51,4 +51,17 @@ amr_err_t amr_mission_given_path(amr_mission_t *m, float x, float y, float *traj
 /* amr_traj_sample of the mission's trajectory, remembering the last one. */
 void amr_mission_sample_ref(amr_mission_t *m, float t, amr_traj_ref_t *ref);
 
+/* Planned stops (mission_brake.c, amr/brake.h): whether the chords the
+ * governor would drive braking to rest from (x, y) along the reference
+ * are free at the clearance (a map update's choice between braking and
+ * stopping at once); whether stopping the motors now breaks a_max or
+ * alpha_max (counted: immediate_stops); the reason of a pending replan
+ * (AMR_MISSION_EV_*); the turn rate of the coming period turning in place
+ * by `turn` to the start heading (or braking the turn while a replan is
+ * pending), recorded in the governor. */
+bool amr_mission_brake_free(const amr_mission_t *m, float x, float y);
+bool amr_mission_stop_breaks_limits(const amr_mission_t *m);
+const char *amr_mission_pending_why(int16_t code);
+float amr_mission_align_rate(amr_mission_t *m, float turn);
+
 #endif

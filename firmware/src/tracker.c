@@ -263,6 +263,14 @@ static void lossy_move(const amr_pose_t *p, const amr_traj_ref_t *now, const amr
     *dist = (next->x - p->x) * amr_cosf(h) + (next->y - p->y) * amr_sinf(h);
 }
 
+amr_err_t amr_tracker_command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *out)
+{
+    if (tk == NULL || out == NULL || !amr_isfinitef(v) || !amr_isfinitef(w)) {
+        return AMR_ERR_ARG;
+    }
+    return command(tk, v, w, out);
+}
+
 amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr_traj_ref_t *now,
                             const amr_traj_ref_t *next, amr_wheel_cmd_t *out)
 {

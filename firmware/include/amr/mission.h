@@ -7,6 +7,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "amr/brake.h"
 #include "amr/config.h"
 #include "amr/planner.h"
 #include "amr/tracker.h"
@@ -184,6 +185,11 @@ typedef struct {
     uint32_t schedules;          /* timings searched */
     uint32_t sched_failures;     /* of them, with no safe timing found (untimed) */
     uint32_t sched_waits;        /* periods waited as timed */
+    /* planned stops (amr/brake.h, mission_brake.c) */
+    amr_brake_t brake;           /* the governor of the reference's time */
+    uint32_t immediate_stops;    /* motor stops from beyond a_max Ts or alpha_max Ts (not braked) */
+    int16_t stop_pending;        /* AMR_MISSION_EV_* of a replan or move aside that waits
+                                    until the governor has braked to rest; 0: none */
 } amr_mission_t;
 
 /* sched_mode: no reference yet; timed around every moving robot of higher

@@ -163,6 +163,12 @@ bool amr_tracker_in_flight_free(const amr_tracker_t *tk, const amr_map_t *map, f
  * pose: turn to the chord and drive its length in one period (a target
  * less than 0.05 m behind is backed up to, one further behind turned
  * round to; within 0.1 mm, the turn to next's heading). */
+/* The wheel command for platform speeds (v, w) as they are (no reference,
+ * no feedback): saturated with yaw priority, through Eqs. 25-30, recorded
+ * for the predictor. For the mission's governed turn in place
+ * (amr_brake_turn_rate). AMR_ERR_ARG for non-finite input. */
+amr_err_t amr_tracker_command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *out);
+
 amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr_traj_ref_t *now,
                             const amr_traj_ref_t *next, amr_wheel_cmd_t *out);
 
