@@ -254,11 +254,21 @@ START_TEST(mission_replans_when_the_map_changes)
     /* a wall across the path (x 6.0-6.05, y 1.0-4.0) */
     for (int cy = 20; cy < 80; ++cy) amr_map_set(&m, 120, cy, true);
     hal_host_map_changed(&hal);
-    hal_wait_tick(&hal);
-    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_PLAN);
+    /* far enough ahead: braked along the path to rest first (issue 15
+     * item 5), within a_max per period, then the replan */
+    float v_prev = g_m.cmd.v;
+    st = AMR_MISSION_TRACK;
+    for (int k = 0; k < 12 && st == AMR_MISSION_TRACK; ++k) {
+        hal_wait_tick(&hal);
+        st = amr_mission_step(&g_m);
+        ck_assert_float_le(fabsf(g_m.cmd.v - v_prev), g_m.cfg.limits.a_max * AMR_CONTROL_PERIOD_S * 1.001f);
+        v_prev = g_m.cmd.v;
+        ck_assert(!hal_map_updated(&hal)); /* consumed */
+    }
+    ck_assert_int_eq(st, AMR_MISSION_PLAN);
     ck_assert_uint_eq(g_m.blocked_replans, 1);
-    ck_assert(!hal_map_updated(&hal)); /* consumed */
-    st = AMR_MISSION_PLAN;
+    ck_assert_uint_eq(g_m.immediate_stops, 0);
+    ck_assert_uint_eq(g_m.brake.stops, 1);
     for (int k = 0; k < 2000 && (st == AMR_MISSION_TRACK || st == AMR_MISSION_PLAN); ++k) {
         st = amr_mission_step(&g_m);
         hal_wait_tick(&hal);
@@ -292,8 +302,11 @@ START_TEST(mission_gives_up_after_max_replans)
                 amr_map_set(&m, wall == 0 ? 120 : 170, cy, true);
             }
             hal_host_map_changed(&hal);
-            hal_wait_tick(&hal);
-            amr_mission_state_t st = amr_mission_step(&g_m);
+            amr_mission_state_t st = AMR_MISSION_TRACK;
+            for (int k = 0; k < 12 && st == AMR_MISSION_TRACK; ++k) { /* braked first */
+                hal_wait_tick(&hal);
+                st = amr_mission_step(&g_m);
+            }
             ck_assert_uint_eq(g_m.blocked_replans, wall + 1u);
             if (wall < max) {
                 ck_assert_int_eq(st, AMR_MISSION_PLAN);
@@ -345,7 +358,11 @@ START_TEST(mission_stops_short_of_an_occupied_goal)
     ck_assert(g_m.arrived_short);
     ck_assert_float_ge(dmin, cfg.peer_separation + cfg.peer_margin - 0.08f - 1e-4f);
     ck_assert_float_ge(dmin, 0.30f);
-    ck_assert_float_le(dmin, cfg.peer_separation + cfg.peer_margin + 0.09f);
+    /* the hold is decided where braking from the next step would end
+     * (amr_brake_ahead): up to the braking distance from v_max further */
+    ck_assert_float_le(dmin, cfg.peer_separation + cfg.peer_margin + 0.09f +
+                                 amr_brake_distance(&g_m.traj, cfg.limits.v_max, AMR_CONTROL_PERIOD_S));
+    ck_assert_uint_eq(g_m.immediate_stops, 0);
     /* a moving peer of higher priority within the yield radius: hold */
     ck_assert_int_eq(hal_host_init(&hal, 1.0f, 2.5f, 0.0f, 0.25f, AMR_CONTROL_PERIOD_S, 5000), AMR_OK);
     hal_peer_t q = {0, 2.2f, 2.5f, 0.0f, 0.3f, (int8_t)AMR_MISSION_TRACK, 0};

@@ -117,6 +117,11 @@ float amr_brake_distance(const amr_traj_t *tr, float v, float ts)
     return v * v / (2.0f * a) + v * ts;
 }
 
+float amr_brake_time(const amr_traj_t *tr, float v, float ts)
+{
+    return fabsf(v) / (AMR_BRAKE_DERATE * tr->lim.a_max) + ts;
+}
+
 void amr_brake_ahead(const amr_traj_t *tr, float s, float v, float ts, amr_traj_ref_t *ahead)
 {
     float sa = s + amr_brake_distance(tr, v, ts);

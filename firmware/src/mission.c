@@ -299,9 +299,11 @@ static peer_rule_t peer_rule(amr_mission_t *m, const amr_pose_t *here, const amr
         if (!(d_next < d_now)) {
             continue; /* not closing in on it */
         }
-        /* kept at the point where braking from the step would end too */
+        /* kept at the point where braking from the step would end too,
+         * from a silent peer's reach as it will have grown by then */
         float d_stop = amr_distf(ahead->x, ahead->y, p->x + 2.0f * ux, p->y + 2.0f * uy);
-        d_stop = d_stop < d_next ? d_stop : d_next;
+        d_stop = (d_stop < d_next ? d_stop : d_next) -
+                 (reach > 0.0f ? cfg->peer_guard.v_max * amr_brake_time(&m->traj, next->v, ts) : 0.0f);
         bool parked = p->state != (int8_t)AMR_MISSION_PLAN && p->state != (int8_t)AMR_MISSION_TRACK;
         bool still_higher =
             !parked && reach == 0.0f && p->id < cfg->robot_id && fabsf(p->v) < 1e-3f;

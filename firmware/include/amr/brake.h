@@ -56,6 +56,9 @@ float amr_brake_step(amr_brake_t *b, const amr_traj_t *tr, float t, float dt_max
  * v^2 / (2 AMR_BRAKE_DERATE a_max) + v ts. */
 float amr_brake_distance(const amr_traj_t *tr, float v, float ts);
 
+/* The time (s) that takes: v / (AMR_BRAKE_DERATE a_max) + ts. */
+float amr_brake_time(const amr_traj_t *tr, float v, float ts);
+
 /* The reference point at arc length s + amr_brake_distance(v) (clamped to
  * the path's end): where a robot at s and speed v would come to rest. */
 void amr_brake_ahead(const amr_traj_t *tr, float s, float v, float ts, amr_traj_ref_t *ahead);
