@@ -92,10 +92,21 @@ START_TEST(corner_fillet_respects_limits)
     float xy[] = {1.0f, 1.0f, 5.0f, 1.0f, 5.0f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
     ck_assert_uint_eq(g_tr.sharp_corners, 0);
-    ck_assert_uint_eq(g_tr.n_pieces, 3); /* line, arc, line */
-    /* a 90 degree fillet of radius 0.6 m shortens the path by (2 - pi/2) R */
-    ck_assert_float_eq_tol(g_tr.length, 8.0f - (2.0f - (float)M_PI_2) * 0.6f, 1e-4f);
-    ck_assert_float_eq_tol(g_tr.piece[1].curvature, 1.0f / 0.6f, 1e-4f);
+    ck_assert_uint_eq(g_tr.n_pieces, 3); /* line, spiral pair, line */
+    /* the 90 degree spiral pair of size 0.6 m leaves each line d = 0.6 tan 45
+     * = 0.6 m from the vertex (tests/ref_geom.h, independent of the
+     * firmware's Gauss-Legendre): length 8 - 2 d + 2 lh */
+    double lh, peak;
+    ref_spiral_pair(5.0, 1.0, 0.0, M_PI_2, 0.6, 0, &lh, &peak, NULL, NULL);
+    ck_assert_double_eq_tol(g_tr.length, 8.0 - 1.2 + 2.0 * lh, 1e-4);
+    ck_assert_double_eq_tol(g_tr.piece[1].curvature, peak, 1e-4 * peak);
+    ck_assert_double_eq_tol(g_tr.piece[1].x0, 4.4, 1e-5); /* the tangent points */
+    float ex, ey, eh, ek;
+    amr_traj_point(&g_tr, g_tr.piece[2].s0, &ex, &ey, &eh, &ek);
+    ck_assert_double_eq_tol(ex, 5.0, 2e-5);
+    ck_assert_double_eq_tol(ey, 1.6, 2e-5);
+    ck_assert_double_eq_tol(g_tr.piece[2].x0, 5.0, 1e-5);
+    ck_assert_double_eq_tol(g_tr.piece[2].y0, 1.6, 1e-5);
     check_limits_and_clearance(&m, &lim, 0.15f);
 }
 END_TEST
@@ -113,7 +124,8 @@ START_TEST(fillet_shrinks_near_an_obstacle_or_turns_in_place)
     float xy[] = {1.0f, 1.0f, 5.3f, 1.0f, 5.3f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
     ck_assert_uint_eq(g_tr.sharp_corners, 0);
-    ck_assert_float_lt(1.0f / g_tr.piece[1].curvature, 0.6f); /* shrunk */
+    /* shrunk: the size-0.6 pair's peak curvature is 2.68 / m */
+    ck_assert_float_gt(g_tr.piece[1].curvature, amr_traj_spiral_peak(AMR_PI_F / 2.0f, 0.6f));
     check_limits_and_clearance(&m, &lim, 0.15f);
     /* at c = 0 a path that touches the obstacle's corner keeps it sharp:
      * the robot stops and turns in place */
@@ -134,9 +146,9 @@ END_TEST
 /* amr_traj_fillet_radius, the search the trajectory and the energy term
  * share: r0 on a free map; near an obstacle a radius between the first
  * free one of the halving (r0 / 2^j) and twice that (the bisection after
- * it) whose arc keeps the clearance by the brute-force reference (2,000
- * chords of the true arc), the one amr_traj_build drives; 0 when no radius
- * down to AMR_TRAJ_MIN_FILLET fits. */
+ * it) whose spiral pair keeps the clearance by the brute-force reference
+ * (2,000 chords of the true curve), the one amr_traj_build drives; 0 when
+ * no size down to AMR_TRAJ_MIN_FILLET fits. */
 START_TEST(fillet_radius_search)
 {
     amr_map_t m;
@@ -156,18 +168,22 @@ START_TEST(fillet_radius_search)
     ck_assert_float_le(q, r); /* at least the halving's radius */
     ck_assert_float_lt(r, 2.0f * q); /* below the blocked one */
     ck_assert_float_gt(r, q); /* the bisection gained something here */
-    /* the arc from the tangent point (5.3 - r, 1) around the centre
-     * (5.3 - r, 1 + r), by the reference */
-    double ox = 5.3 - r, oy = 1.0 + r, worst = 1e9;
+    /* the spiral pair of that size, by the reference (2,000 chords of a
+     * double integration of its heading), keeps the clearance */
+    static double sx[2001], sy[2001];
+    double lh, peak, worst = 1e9;
+    ref_spiral_pair(5.3, 1.0, 0.0, M_PI_2, r, 2000, &lh, &peak, sx, sy);
     for (int k = 0; k < 2000; ++k) {
-        double a0 = -M_PI_2 + M_PI_2 * k / 2000.0, a1 = -M_PI_2 + M_PI_2 * (k + 1) / 2000.0;
-        double d = ref_clearance(&m, ox + r * cos(a0), oy + r * sin(a0), ox + r * cos(a1), oy + r * sin(a1));
+        double d = ref_clearance(&m, sx[k], sy[k], sx[k + 1], sy[k + 1]);
         worst = d < worst ? d : worst;
     }
-    ck_assert_msg(worst >= 0.15 - 1e-5, "arc of radius %g comes %g m from the obstacle", (double)r, worst);
+    ck_assert_msg(worst >= 0.15 - 1e-5, "spiral pair of size %g comes %g m from the obstacle", (double)r, worst);
+    ck_assert_double_eq_tol(sx[2000], 5.3, 1e-6); /* it ends on the exit line */
+    ck_assert_double_eq_tol(sy[2000], 1.0 + r, 1e-6);
     float xy[] = {1.0f, 1.0f, 5.3f, 1.0f, 5.3f, 5.0f};
     ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 3, &lim), AMR_OK);
-    ck_assert_float_eq_tol(1.0f / g_tr.piece[1].curvature, r, 1e-6f * r);
+    ck_assert_double_eq_tol(g_tr.piece[1].curvature, peak, 1e-4 * peak);
+    ck_assert_double_eq_tol(g_tr.piece[1].length, 2.0 * lh, 1e-5);
     /* a clearance that no fillet of the corner keeps: a sharp corner */
     for (int cy = 0; cy < 40; ++cy)
         for (int cx = 54; cx < 56; ++cx) amr_map_set(&m, cx, cy, true);
@@ -203,14 +219,14 @@ START_TEST(tracker_deadbeat_step)
     amr_robot_params_paper(&rp);
     ck_assert_int_eq(amr_tracker_init(&tk, &rp, 0.2f, 1.0f, 1.0f), AMR_OK);
     amr_pose_t p = {1.0f, 1.0f, 0.1f};
-    amr_traj_ref_t next = {1.06f, 1.03f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+    amr_traj_ref_t next = {1.06f, 1.03f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     amr_wheel_cmd_t c;
     ck_assert_int_eq(amr_tracker_track(&tk, &p, &next, &next, &c), AMR_OK);
     amr_plant_step(&p, c.v_r, c.v_l, rp.L, 0.2f);
     ck_assert_float_eq_tol(p.x, 1.06f, 1e-5f);
     ck_assert_float_eq_tol(p.y, 1.03f, 1e-5f);
     /* far away: saturated with yaw priority, no wheel beyond the limit */
-    amr_traj_ref_t far = {5.0f, 1.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+    amr_traj_ref_t far = {5.0f, 1.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     ck_assert_int_eq(amr_tracker_track(&tk, &p, &far, &far, &c), AMR_OK);
     ck_assert_float_le(fabsf(c.v_r), 1.0f + 1e-6f);
     ck_assert_float_le(fabsf(c.v_l), 1.0f + 1e-6f);
@@ -274,7 +290,7 @@ START_TEST(predictor_converges_on_delayed_plant_analytic)
         tracker_with(&tk, g, d, 1.0f);
         delayed_plant_t pl;
         dplant_init(&pl, 0.9, 0.0, 0.0, d);
-        amr_traj_ref_t goal = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false};
+        amr_traj_ref_t goal = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         /* (below 0.1 mm the tracker stops correcting the position) */
         for (uint32_t t = 0; t < d + 9u; ++t) {
             double want = t <= d ? 0.1 : 0.1 * pow(1.0 - g, (double)(t - d));
@@ -320,8 +336,8 @@ START_TEST(predictor_keeps_deadbeat_under_delay)
             amr_pose_t z = {(float)pl.x, (float)pl.y, (float)pl.th}, pred;
             LOOP_INT(&lc, amr_tracker_predict(&tk, &z, NULL, NULL, &pred), ==, AMR_OK, "compensated %d tick %u",
                      comp, (unsigned)k);
-            amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
-            amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
+            amr_traj_ref_t now = {0.06f * (float)k, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
+            amr_traj_ref_t next = {0.06f * (float)(k + 1u), 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
             amr_wheel_cmd_t c;
             LOOP_INT(&lc, amr_tracker_track(&tk, &pred, &now, &next, &c), ==, AMR_OK, "compensated %d tick %u",
                      comp, (unsigned)k);
@@ -427,7 +443,7 @@ START_TEST(predictor_edge_cases)
     amr_wheel_cmd_t sent[40];
     for (uint32_t k = 0; k < 40; ++k) {
         amr_traj_ref_t next = {0.01f * (float)(k + 1u), 0.002f * (float)(k * k % 7u), 0.0f,
-                               0.1f, 0.0f, 0.0f, false};
+                               0.1f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         ck_assert_int_eq(amr_tracker_track(&tk, &start, &next, &next, &sent[k]), AMR_OK);
     }
     amr_pose_t want = z;
@@ -466,7 +482,7 @@ START_TEST(odometry_prior_analytic)
         amr_pose_t z0 = {1.0f, 2.0f, th}, est, pred;
         ck_assert_int_eq(amr_tracker_predict(&tk, &z0, NULL, &est, &pred), AMR_OK);
         amr_traj_ref_t r1 = {1.0f + 0.06f * cosf(th), 2.0f + 0.06f * sinf(th), th, 0.3f, 0.0f,
-                             0.06f, false};
+                             0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         amr_wheel_cmd_t c1, c2;
         ck_assert_int_eq(amr_tracker_track(&tk, &z0, &r1, &r1, &c1), AMR_OK);
         ck_assert_float_eq_tol(c1.v_r, 0.3f, 1e-5f);
@@ -522,8 +538,8 @@ START_TEST(lost_command_bounds_heading_and_gain_analytic)
     amr_tracker_t tk;
     tracker_with(&tk, 1.0f, 0u, 1.0f);
     amr_pose_t z = {0.0f, 0.05f, 0.0f}, pred;
-    amr_traj_ref_t now = {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false};
-    amr_traj_ref_t next = {0.06f, 0.0f, 0.0f, 0.3f, 0.0f, 0.06f, false};
+    amr_traj_ref_t now = {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
+    amr_traj_ref_t next = {0.06f, 0.0f, 0.0f, 0.3f, 0.0f, 0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     amr_tracker_sent_t still = {0.0f, 0.0f};
     amr_wheel_cmd_t c;
     /* after the reset the stopped wheels agree with "nothing sent" */
@@ -544,7 +560,7 @@ START_TEST(lost_command_bounds_heading_and_gain_analytic)
     ck_assert_msg(fabs(w - 0.3 * -0.5 / ts) < 1e-5, "lossy w %.7f", w);
     ck_assert_msg(fabs(v - (0.06 + 0.3 * (proj - 0.06)) / ts) < 1e-5, "lossy v %.7f", v);
     /* in place: the turn to the target heading, at the lossy gain */
-    amr_traj_ref_t here = {0.0f, 0.05f, 1.0f, 0.0f, 0.0f, 0.0f, false};
+    amr_traj_ref_t here = {0.0f, 0.05f, 1.0f, 0.0f, 0.0f, 0.0f, false, 0.0f, 0.0f, 0.0f, 0.0f};
     ck_assert_int_eq(amr_tracker_predict(&tk, &z, &still, NULL, &pred), AMR_OK);
     ck_assert_uint_eq(tk.lossy, AMR_TRACKER_LOSS_HOLD); /* re-armed */
     ck_assert_int_eq(amr_tracker_track(&tk, &pred, &here, &here, &c), AMR_OK);
@@ -634,8 +650,8 @@ START_TEST(in_flight_poses_straight_analytic)
     amr_wheel_cmd_t c;
     for (int k = 1; k <= 2; ++k) {
         ck_assert_int_eq(amr_tracker_predict(&tk, &z, NULL, NULL, &pred), AMR_OK);
-        amr_traj_ref_t now = {pred.x, 0.0f, 0.0f, 0.3f, 0.0f, pred.x, false};
-        amr_traj_ref_t next = {pred.x + 0.06f, 0.0f, 0.0f, 0.3f, 0.0f, pred.x + 0.06f, false};
+        amr_traj_ref_t now = {pred.x, 0.0f, 0.0f, 0.3f, 0.0f, pred.x, false, 0.0f, 0.0f, 0.0f, 0.0f};
+        amr_traj_ref_t next = {pred.x + 0.06f, 0.0f, 0.0f, 0.3f, 0.0f, pred.x + 0.06f, false, 0.0f, 0.0f, 0.0f, 0.0f};
         ck_assert_int_eq(amr_tracker_track(&tk, &pred, &now, &next, &c), AMR_OK);
     }
     ck_assert_uint_eq(amr_tracker_in_flight(&tk, p), 2u);

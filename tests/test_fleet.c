@@ -99,9 +99,15 @@ START_TEST(objective_fillet_is_the_trajectorys)
     amr_traj_limits_t lim;
     amr_traj_limits_default(&lim);
     ck_assert_int_eq(amr_traj_build(&tr, &m, c, xy, 3, &lim), AMR_OK);
+    /* the corner's size: the radius of the circular fillet with the
+     * spiral pair's tangent points, R = d / tan(phi / 2) */
+    double phi = fabs(atan2(-1.7, 0.0) - atan2(-0.8, 2.45)); /* -18 to -90 degrees */
     double R = 0.0;
     for (uint32_t i = 0; i < tr.n_pieces; ++i) {
-        if (tr.piece[i].kind == AMR_PIECE_ARC) R = 1.0 / fabs((double)tr.piece[i].curvature);
+        if (tr.piece[i].kind == AMR_PIECE_SPIRAL) {
+            double d = hypot((double)tr.piece[i].x0 - 5.45, (double)tr.piece[i].y0 - 2.2);
+            R = d / tan(0.5 * phi);
+        }
     }
     ck_assert(R > 0.01 && R < 0.59); /* shrunk for the obstacle */
     amr_objective_t o;
@@ -110,7 +116,6 @@ START_TEST(objective_fillet_is_the_trajectorys)
     amr_objective_terms(&o, &m, c, xy, 3, &t);
     amr_objective_terms(&o, NULL, c, xy, 3, &tfree);
     double rm = 0.035 * 1.130, ki = 2.0 * 0.035 / 0.25 * 0.36;
-    double phi = fabs(atan2(-1.7, 0.0) - atan2(-0.8, 2.45)); /* -18 to -90 degrees */
     double va = 0.6 / (1.0 + 0.125 / R);
     va = va < 0.4 ? va : 0.4;
     double h = va / R, u = R * phi / (va * 0.2);
@@ -260,11 +265,21 @@ START_TEST(mission_replans_when_the_map_changes)
     /* a wall across the path (x 6.0-6.05, y 1.0-4.0) */
     for (int cy = 20; cy < 80; ++cy) amr_map_set(&m, 120, cy, true);
     hal_host_map_changed(&hal);
-    hal_wait_tick(&hal);
-    ck_assert_int_eq(amr_mission_step(&g_m), AMR_MISSION_PLAN);
+    /* far enough ahead: braked along the path to rest first (issue 15
+     * item 5), within a_max per period, then the replan */
+    float v_prev = g_m.cmd.v;
+    st = AMR_MISSION_TRACK;
+    for (int k = 0; k < 12 && st == AMR_MISSION_TRACK; ++k) {
+        hal_wait_tick(&hal);
+        st = amr_mission_step(&g_m);
+        ck_assert_float_le(fabsf(g_m.cmd.v - v_prev), g_m.cfg.limits.a_max * AMR_CONTROL_PERIOD_S * 1.001f);
+        v_prev = g_m.cmd.v;
+        ck_assert(!hal_map_updated(&hal)); /* consumed */
+    }
+    ck_assert_int_eq(st, AMR_MISSION_PLAN);
     ck_assert_uint_eq(g_m.blocked_replans, 1);
-    ck_assert(!hal_map_updated(&hal)); /* consumed */
-    st = AMR_MISSION_PLAN;
+    ck_assert_uint_eq(g_m.immediate_stops, 0);
+    ck_assert_uint_eq(g_m.brake.stops, 1);
     for (int k = 0; k < 2000 && (st == AMR_MISSION_TRACK || st == AMR_MISSION_PLAN); ++k) {
         st = amr_mission_step(&g_m);
         hal_wait_tick(&hal);
@@ -298,8 +313,11 @@ START_TEST(mission_gives_up_after_max_replans)
                 amr_map_set(&m, wall == 0 ? 120 : 170, cy, true);
             }
             hal_host_map_changed(&hal);
-            hal_wait_tick(&hal);
-            amr_mission_state_t st = amr_mission_step(&g_m);
+            amr_mission_state_t st = AMR_MISSION_TRACK;
+            for (int k = 0; k < 12 && st == AMR_MISSION_TRACK; ++k) { /* braked first */
+                hal_wait_tick(&hal);
+                st = amr_mission_step(&g_m);
+            }
             ck_assert_uint_eq(g_m.blocked_replans, wall + 1u);
             if (wall < max) {
                 ck_assert_int_eq(st, AMR_MISSION_PLAN);
@@ -350,7 +368,11 @@ START_TEST(mission_stops_short_of_an_occupied_goal)
     ck_assert(g_m.arrived_short);
     ck_assert_float_ge(dmin, cfg.peer_separation + cfg.peer_margin - 0.08f - 1e-4f);
     ck_assert_float_ge(dmin, 0.30f);
-    ck_assert_float_le(dmin, cfg.peer_separation + cfg.peer_margin + 0.09f);
+    /* the hold is decided where braking from the next step would end
+     * (amr_brake_ahead): up to the braking distance from v_max further */
+    ck_assert_float_le(dmin, cfg.peer_separation + cfg.peer_margin + 0.09f +
+                                 amr_brake_distance(&g_m.traj, cfg.limits.v_max, AMR_CONTROL_PERIOD_S));
+    ck_assert_uint_eq(g_m.immediate_stops, 0);
     /* a moving peer of higher priority within the yield radius: hold */
     ck_assert_int_eq(hal_host_init(&hal, 1.0f, 2.5f, 0.0f, 0.25f, AMR_CONTROL_PERIOD_S, 5000), AMR_OK);
     hal_peer_t q = {0, 2.2f, 2.5f, 0.0f, 0.3f, (int8_t)AMR_MISSION_TRACK, 0};

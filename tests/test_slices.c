@@ -220,8 +220,9 @@ typedef struct {
 
 /* A mission from (sx, sy) to (gx, gy) on m with plan_units (UINT32_MAX:
  * the default); per step, whether a step in PLAN commanded the motors;
- * before step ask_at (0: never) a replan is asked for, before step
- * change_at the map is reported changed. */
+ * before step ask_at (0: never) a replan is asked for (it brakes to rest
+ * first), before the first step from change_at on (0: never) that has a
+ * plan in progress the map is reported changed. */
 static run_t run_mission(const amr_map_t *m, float sx, float sy, float gx, float gy, float c,
                          uint32_t plan_units, uint32_t ask_at, uint32_t change_at)
 {
@@ -236,7 +237,11 @@ static run_t run_mission(const amr_map_t *m, float sx, float sy, float gx, float
     run_t r = {AMR_MISSION_PLAN, 0, 0, 0, 0, 0.0f};
     for (uint32_t step = 1; step < 3000; ++step) {
         if (step == ask_at) (void)amr_mission_replan(&g_m);
-        if (step == change_at) hal_host_map_changed(&g_hal);
+        if (change_at > 0 && step >= change_at && g_m.state == AMR_MISSION_PLAN &&
+            g_m.plan_phase == AMR_MISSION_PLAN_PATH) {
+            hal_host_map_changed(&g_hal); /* once, while a plan is in progress */
+            change_at = 0;
+        }
         amr_mission_state_t before = g_m.state;
         uint32_t calls = g_hal.motor_calls;
         r.st = amr_mission_step(&g_m);

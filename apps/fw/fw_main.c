@@ -621,14 +621,12 @@ static int do_run(const fw_args_t *a)
 
 int main(void)
 {
-    /* QEMU's command line is the kernel's path and the -append string
-     * (256 B: the longest the tests give is about 150; RAM is the 64 KiB
-     * part's, nearly all the mission's) */
-    static char line[256];
+    /* QEMU's command line is the kernel's path and the -append string */
+    static char line[512];
     fw_args_t a;
     int n = sh_cmdline(line, sizeof line);
     if (n < 0) {
-        return usage("command line missing or longer than 255 bytes", NULL, 0);
+        return usage("command line missing or longer than 511 bytes", NULL, 0);
     }
     int rc = parse_args(line, &a);
     if (rc != 0) {

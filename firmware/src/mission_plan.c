@@ -91,6 +91,8 @@ static void build(amr_mission_t *m)
     m->t = 0.0f;
     m->t_total = 0.0f;
     m->aligned = false;
+    m->stop_pending = 0;
+    amr_brake_reset(&m->brake);
     amr_tracker_reset(&m->tracker);
     /* timed (and shared) in the first period of tracking, from the pose
      * it starts from */

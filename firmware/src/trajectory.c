@@ -6,8 +6,7 @@
 
 #include "amr/collide.h"
 #include "amr/mathf.h"
-
-#define ARC_CHORD_ANGLE 0.15f /* rad per chord of the inscribed check polyline */
+#include "trajectory_priv.h"
 
 void amr_traj_limits_default(amr_traj_limits_t *lim)
 {
@@ -18,81 +17,11 @@ void amr_traj_limits_default(amr_traj_limits_t *lim)
     lim->fillet_max = 0.6f;
     lim->L = 0.25f;
     lim->ts = AMR_CONTROL_PERIOD_S;
-}
-
-/* Is the fillet arc (centre, radius R, from angle a0 sweeping da) free at
- * clearance c, and so are the chords the robot drives along it? The arc is
- * within the sagitta of the inscribed polyline's chords, and the driven
- * chords within their own sagitta of the arc, so checking the inscribed
- * chords at c + both sagittas is conservative. */
-static bool arc_free(const amr_map_t *map, float c, float cx, float cy, float R, float a0,
-                     float da, const amr_traj_limits_t *lim)
-{
-    uint32_t m = (uint32_t)(fabsf(da) / ARC_CHORD_ANGLE) + 1u;
-    float step = da / (float)m;
-    float sag = R * (1.0f - amr_cosf(0.5f * step));
-    /* The robot drives chords of one period along the arc, at most at the
-     * arc's speed limit: they cut inside the arc by their own sagitta. */
-    float v_arc = lim->wheel_max / (1.0f + 0.5f * lim->L / R);
-    if (v_arc > lim->v_max) v_arc = lim->v_max;
-    float drive_angle = v_arc * lim->ts / R;
-    if (drive_angle > AMR_PI_F) drive_angle = AMR_PI_F;
-    float sag_drive = R * (1.0f - amr_cosf(0.5f * drive_angle));
-    /* arc >= chord - sag, driven chord >= arc - sag_drive */
-    sag += sag_drive;
-    float px = cx + R * amr_cosf(a0), py = cy + R * amr_sinf(a0);
-    for (uint32_t k = 1; k <= m; ++k) {
-        float a = a0 + step * (float)k;
-        float qx = cx + R * amr_cosf(a), qy = cy + R * amr_sinf(a);
-        if (!amr_segment_free(map, px, py, qx, qy, c + sag)) {
-            return false;
-        }
-        px = qx;
-        py = qy;
-    }
-    return true;
-}
-
-/* Bisection steps after the halving search found a free radius. */
-#define FILLET_BISECTIONS 6u
-
-/* Is the fillet of radius r at corner (vx, vy) (entered along (ux, uy),
- * turning by dth of sign sgn) free? */
-static bool fillet_free(const amr_map_t *map, float c, float vx, float vy, float ux, float uy,
-                        float sgn, float half_tan, float dth, float r, const amr_traj_limits_t *lim)
-{
-    float dd = r * half_tan;
-    float t1x = vx - dd * ux, t1y = vy - dd * uy;
-    float cx = t1x - sgn * r * uy, cy = t1y + sgn * r * ux; /* left normal for CCW */
-    float a0 = amr_atan2f(t1y - cy, t1x - cx);
-    return arc_free(map, c, cx, cy, r, a0, dth, lim);
-}
-
-float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, float h_in,
-                             float dth, float r0, const amr_traj_limits_t *lim)
-{
-    float half_tan = amr_sinf(0.5f * fabsf(dth)) / amr_cosf(0.5f * fabsf(dth));
-    float ux = amr_cosf(h_in), uy = amr_sinf(h_in);
-    float sgn = dth > 0.0f ? 1.0f : -1.0f;
-    for (float r = r0; r >= AMR_TRAJ_MIN_FILLET; r *= 0.5f) {
-        if (!fillet_free(map, c, vx, vy, ux, uy, sgn, half_tan, dth, r, lim)) {
-            continue;
-        }
-        /* Between this radius and the blocked one twice as large, the
-         * largest free one a few bisection steps find: a corner the path
-         * wraps at its clearance takes the arc of that clearance. */
-        float lo = r, hi = 2.0f * r;
-        for (unsigned k = 0; r < r0 && k < FILLET_BISECTIONS; ++k) {
-            float mid = 0.5f * (lo + hi);
-            if (fillet_free(map, c, vx, vy, ux, uy, sgn, half_tan, dth, mid, lim)) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        return lo;
-    }
-    return 0.0f;
+    lim->w_max = 2.0f * lim->wheel_max / lim->L;
+    lim->torque_max = 1.0f;
+    lim->r = 0.035f;
+    lim->M = 1.13f;
+    lim->I = 0.36f;
 }
 
 static void add_piece(amr_traj_t *tr, amr_piece_kind_t kind, float x0, float y0, float h0,
@@ -106,10 +35,12 @@ static void add_piece(amr_traj_t *tr, amr_piece_kind_t kind, float x0, float y0,
     p->x0 = x0;
     p->y0 = y0;
     p->heading0 = h0;
-    p->length = len;
     p->curvature = kappa;
     p->s0 = tr->length;
     tr->length += len;
+    /* the length as the arc lengths have it, so that a piece ends where
+     * the next starts (its curvature reaches 0 there, not a rounding away) */
+    p->length = tr->length - p->s0;
 }
 
 /* Time of a knot interval of length ds from speed v0 to v1 at constant
@@ -118,35 +49,6 @@ static float interval_time(float ds, float v0, float v1, float a_max)
 {
     float vs = v0 + v1;
     return vs > 1e-9f ? 2.0f * ds / vs : 2.0f * sqrtf(ds / a_max);
-}
-
-static float speed_limit(const amr_traj_t *tr, float s_lo, float s_hi)
-{
-    const amr_traj_limits_t *lim = &tr->lim;
-    float kmax = 0.0f;
-    for (uint32_t i = 0; i < tr->n_pieces; ++i) {
-        const amr_piece_t *p = &tr->piece[i];
-        if (p->s0 <= s_hi && p->s0 + p->length >= s_lo && fabsf(p->curvature) > kmax) {
-            kmax = fabsf(p->curvature);
-        }
-    }
-    float v = lim->wheel_max / (1.0f + kmax * 0.5f * lim->L);
-    return v < lim->v_max ? v : lim->v_max;
-}
-
-/* Duration of a turn in place by |dth| under the wheel limit and alpha_max
- * (bang-bang, or trapezoidal when the wheel limit caps the rate). */
-static float turn_time(const amr_traj_limits_t *lim, float dth, float *w_peak)
-{
-    float a = fabsf(dth);
-    float wmax = 2.0f * lim->wheel_max / lim->L;
-    float wp = sqrtf(a * lim->alpha_max);
-    if (wp <= wmax) {
-        *w_peak = wp;
-        return 2.0f * wp / lim->alpha_max;
-    }
-    *w_peak = wmax;
-    return a / wmax + wmax / lim->alpha_max;
 }
 
 static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float *turn, uint32_t n_legs)
@@ -170,24 +72,9 @@ static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float
         lg->n_knots = nk;
         lg->s_begin = s_begin;
         lg->ds = leg_len[k] / (float)(nk - 1u);
-        float *v = &tr->v[lg->knot0];
+        amr_traj_leg_profile(tr, lg);
+        const float *v = &tr->v[lg->knot0];
         float *tt = &tr->t[lg->knot0];
-        for (uint32_t i = 0; i < nk; ++i) {
-            float s = s_begin + lg->ds * (float)i;
-            v[i] = speed_limit(tr, s - lg->ds, s + lg->ds);
-            float cap = tr->cap[lg->knot0 + i];
-            if (cap > 0.0f && cap < v[i]) v[i] = cap;
-        }
-        v[0] = 0.0f;
-        v[nk - 1] = 0.0f;
-        for (uint32_t i = 1; i < nk; ++i) { /* forward: acceleration */
-            float vmax = sqrtf(v[i - 1] * v[i - 1] + 2.0f * lim->a_max * lg->ds);
-            if (v[i] > vmax) v[i] = vmax;
-        }
-        for (uint32_t i = nk - 1; i-- > 0;) { /* backward: braking */
-            float vmax = sqrtf(v[i + 1] * v[i + 1] + 2.0f * lim->a_max * lg->ds);
-            if (v[i] > vmax) v[i] = vmax;
-        }
         lg->t_begin = t;
         tt[0] = t;
         for (uint32_t i = 1; i < nk; ++i) {
@@ -196,7 +83,7 @@ static amr_err_t build_profile(amr_traj_t *tr, const float *leg_len, const float
         lg->t_end = tt[nk - 1];
         float wp;
         lg->turn_after = turn[k];
-        lg->turn_duration = turn[k] != 0.0f ? turn_time(lim, turn[k], &wp) : 0.0f;
+        lg->turn_duration = turn[k] != 0.0f ? amr_traj_turn_time(lim, turn[k], &wp) : 0.0f;
         t = lg->t_end + lg->turn_duration;
         tr->n_knots += nk;
         s_begin += leg_len[k];
@@ -243,10 +130,11 @@ static amr_err_t drop_repeats(const float *xy, uint32_t n, corners_t *k)
     return AMR_OK;
 }
 
-/* Segments, then a fillet at each interior vertex: as large as
- * fillet_max and the neighbouring segments allow (the whole first and last
- * segment, half of the others), shrunk until free
- * (amr_traj_fillet_radius); a corner none fits stays sharp. */
+/* Segments, then a spiral pair at each interior vertex: as large as
+ * fillet_max (the size of amr_traj_fillet_radius) and the neighbouring
+ * segments allow (the whole first and last segment, half of the others),
+ * shrunk until free (amr_traj_fillet_radius); a corner none fits stays
+ * sharp. */
 static void corner_fillets(amr_traj_t *tr, const amr_map_t *map, float c,
                            const amr_traj_limits_t *lim, corners_t *k)
 {
@@ -284,8 +172,8 @@ static void corner_fillets(amr_traj_t *tr, const amr_map_t *map, float c,
     }
 }
 
-/* The curve's pieces (each segment's line between its fillets, then the
- * fillet's arc) and the legs: a sharp corner ends one. */
+/* The curve's pieces (each segment's line between its corners' curves,
+ * then the corner's spiral pair) and the legs: a sharp corner ends one. */
 static void pieces_and_legs(amr_traj_t *tr, const corners_t *k, legs_t *legs)
 {
     const uint32_t m = k->m;
@@ -300,8 +188,9 @@ static void pieces_and_legs(amr_traj_t *tr, const corners_t *k, legs_t *legs)
         uint32_t v = i + 1; /* the vertex after this segment */
         if (v + 1 < m && k->R[v] > 0.0f) {
             float tx = pts[2 * v] - k->d[v] * ux, ty = pts[2 * v + 1] - k->d[v] * uy;
-            add_piece(tr, AMR_PIECE_ARC, tx, ty, k->head[i], k->R[v] * fabsf(k->turn[v]),
-                      (k->turn[v] > 0.0f ? 1.0f : -1.0f) / k->R[v]);
+            float K = amr_traj_spiral_peak(k->turn[v], k->R[v]);
+            add_piece(tr, AMR_PIECE_SPIRAL, tx, ty, k->head[i], 2.0f * fabsf(k->turn[v]) / K,
+                      k->turn[v] > 0.0f ? K : -K);
         } else if (v + 1 < m && k->turn[v] != 0.0f) {
             /* sharp corner: this leg ends, the robot turns in place */
             legs->len[legs->n] = tr->length - leg_start;
@@ -324,9 +213,9 @@ static void halve_speed_near(amr_traj_t *tr, float s_a, float s_b)
         for (uint32_t i = 0; i < lg->n_knots; ++i) {
             float s = lg->s_begin + lg->ds * (float)i;
             if (s >= s_a - lg->ds && s <= s_b + lg->ds) {
-                float *cap = &tr->cap[lg->knot0 + i];
                 float cur = tr->v[lg->knot0 + i];
-                *cap = 0.5f * (cur > 1e-3f ? cur : 1e-3f);
+                float half = 0.5f * (cur > 1e-3f ? cur : 1e-3f) / tr->lim.v_max * 65535.0f;
+                tr->cap[lg->knot0 + i] = (uint16_t)(half < 1.0f ? 1.0f : half); /* rounded down */
             }
         }
     }
@@ -397,8 +286,6 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
     return time_and_check_chords(tr, map, c, &legs);
 }
 
-static uint32_t piece_at(const amr_traj_t *tr, float s);
-
 void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *heading,
                     float *curvature)
 {
@@ -411,7 +298,7 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
     }
     /* the last piece with s0 <= s (piece 0 before the start): s0 never
      * decreases, so a binary search finds what a scan from 0 would */
-    const amr_piece_t *p = &tr->piece[piece_at(tr, s)];
+    const amr_piece_t *p = &tr->piece[amr_traj_piece_at(tr, s)];
     float u = s - p->s0;
     if (u < 0.0f) u = 0.0f;
     if (u > p->length) u = p->length;
@@ -419,23 +306,94 @@ void amr_traj_point(const amr_traj_t *tr, float s, float *x, float *y, float *he
         *x = p->x0 + u * amr_cosf(p->heading0);
         *y = p->y0 + u * amr_sinf(p->heading0);
         *heading = p->heading0;
-    } else {
-        float r = 1.0f / p->curvature; /* signed */
-        float dth = u * p->curvature;
-        /* centre at the left (CCW) or right normal */
-        float cx = p->x0 - r * amr_sinf(p->heading0), cy = p->y0 + r * amr_cosf(p->heading0);
-        float h = p->heading0 + dth;
-        *x = cx + r * amr_sinf(h);
-        *y = cy - r * amr_cosf(h);
-        *heading = amr_wrap_pi(h);
+        *curvature = 0.0f;
+        return;
     }
-    *curvature = p->curvature;
+    float lh = 0.5f * p->length, dk;
+    amr_traj_spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, x, y);
+    *heading = amr_wrap_pi(p->heading0 + amr_traj_spiral_turned(p->curvature, lh, u));
+    amr_traj_piece_curvature(p, u, curvature, &dk);
+}
+
+/* The reference at time t moving along leg lg. */
+static void sample_moving(const amr_traj_t *tr, const amr_leg_t *lg, float t, amr_traj_ref_t *ref)
+{
+    float k;
+    /* moving along the leg: find the knot interval */
+    const float *tt = &tr->t[lg->knot0], *v = &tr->v[lg->knot0];
+    uint32_t lo = 0, hi = lg->n_knots - 1;
+    while (hi - lo > 1) {
+        uint32_t mid = (lo + hi) / 2;
+        if (tt[mid] <= t) lo = mid; else hi = mid;
+    }
+    float tau = t - tt[lo];
+    float dt = tt[hi] - tt[lo];
+    if (tau > dt) tau = dt;
+    float acc = (v[hi] * v[hi] - v[lo] * v[lo]) / (2.0f * lg->ds);
+    float s, vel;
+    if (v[lo] + v[hi] > 1e-9f && dt > 0.0f) {
+        /* constant acceleration, by the fraction of the interval's
+         * stored duration: continuous where two intervals meet
+         * although the knots' times are rounded floats */
+        float phi = tau / dt, dv = v[hi] - v[lo];
+        s = 2.0f * lg->ds * phi * (v[lo] + 0.5f * dv * phi) / (v[lo] + v[hi]);
+        vel = v[lo] + dv * phi;
+        acc = dv / dt;
+    } else { /* 0 -> 0 over ds: triangle at a_max */
+        float a = tr->lim.a_max, half = 0.5f * dt;
+        s = tau <= half ? 0.5f * a * tau * tau : lg->ds - 0.5f * a * (dt - tau) * (dt - tau);
+        vel = tau <= half ? a * tau : a * (dt - tau);
+    }
+    if (s > lg->ds) s = lg->ds;
+    if (vel < 0.0f) vel = 0.0f; /* rounding at the end of a braking interval */
+    ref->s = lg->s_begin + lg->ds * (float)lo + s;
+    amr_traj_point(tr, ref->s, &ref->x, &ref->y, &ref->theta, &k);
+    float dk = 0.0f;
+    amr_traj_interval_curvature(tr, lg->s_begin + lg->ds * (float)lo,
+                       lg->s_begin + lg->ds * (float)(lo + 1u), s / lg->ds, &k, &dk);
+    ref->v = vel;
+    ref->w = k * vel;
+    ref->a = v[lo] + v[hi] > 1e-9f && dt > 0.0f
+                 ? acc
+                 : (tau <= 0.5f * dt ? tr->lim.a_max : -tr->lim.a_max);
+    ref->kappa = k;
+    ref->dkappa = dk;
+    ref->alpha = dk * vel * vel + k * ref->a;
+}
+
+/* The reference at time t turning in place at the end of leg lg. */
+static void sample_turning(const amr_traj_t *tr, const amr_leg_t *lg, float t, amr_traj_ref_t *ref)
+{
+    float k;
+    /* turning in place at the leg's end */
+    float send = lg->s_begin + lg->ds * (float)(lg->n_knots - 1);
+    ref->s = send;
+    amr_traj_point(tr, send - 1e-6f, &ref->x, &ref->y, &ref->theta, &k);
+    float wp;
+    float T = amr_traj_turn_time(&tr->lim, lg->turn_after, &wp);
+    float tau = t - lg->t_end, a = amr_traj_turn_alpha(&tr->lim);
+    float sgn = lg->turn_after > 0.0f ? 1.0f : -1.0f;
+    float ramp = wp / a, ang, w;
+    if (tau < ramp) {
+        ang = 0.5f * a * tau * tau;
+        w = a * tau;
+    } else if (tau < T - ramp) {
+        ang = 0.5f * a * ramp * ramp + wp * (tau - ramp);
+        w = wp;
+    } else {
+        float r = T - tau;
+        ang = fabsf(lg->turn_after) - 0.5f * a * r * r;
+        w = a * r;
+    }
+    ref->theta = amr_wrap_pi(ref->theta + sgn * ang);
+    ref->w = sgn * w;
+    ref->v = 0.0f;
+    ref->alpha = tau < ramp ? sgn * a : (tau < T - ramp ? 0.0f : -sgn * a);
 }
 
 void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref)
 {
     memset(ref, 0, sizeof *ref);
-    float k;
     if (tr->n_legs == 0) {
         ref->x = tr->piece[0].x0;
         ref->y = tr->piece[0].y0;
@@ -451,67 +409,18 @@ void amr_traj_sample(const amr_traj_t *tr, float t, amr_traj_ref_t *ref)
     }
     for (uint32_t j = 0; j < tr->n_legs; ++j) {
         const amr_leg_t *lg = &tr->leg[j];
-        bool last = j + 1 == tr->n_legs;
-        if (t <= lg->t_end || last) {
-            /* moving along the leg: find the knot interval */
-            const float *tt = &tr->t[lg->knot0], *v = &tr->v[lg->knot0];
-            uint32_t lo = 0, hi = lg->n_knots - 1;
-            while (hi - lo > 1) {
-                uint32_t mid = (lo + hi) / 2;
-                if (tt[mid] <= t) lo = mid; else hi = mid;
-            }
-            float tau = t - tt[lo];
-            float dt = tt[hi] - tt[lo];
-            if (tau > dt) tau = dt;
-            float acc = (v[hi] * v[hi] - v[lo] * v[lo]) / (2.0f * lg->ds);
-            float s, vel;
-            if (v[lo] + v[hi] > 1e-9f) {
-                s = v[lo] * tau + 0.5f * acc * tau * tau;
-                vel = v[lo] + acc * tau;
-            } else { /* 0 -> 0 over ds: triangle at a_max */
-                float a = tr->lim.a_max, half = 0.5f * dt;
-                s = tau <= half ? 0.5f * a * tau * tau : lg->ds - 0.5f * a * (dt - tau) * (dt - tau);
-                vel = tau <= half ? a * tau : a * (dt - tau);
-            }
-            if (s > lg->ds) s = lg->ds;
-            if (vel < 0.0f) vel = 0.0f; /* rounding at the end of a braking interval */
-            ref->s = lg->s_begin + lg->ds * (float)lo + s;
-            amr_traj_point(tr, ref->s, &ref->x, &ref->y, &ref->theta, &k);
-            ref->v = vel;
-            ref->w = k * vel;
+        if (t <= lg->t_end || j + 1 == tr->n_legs) {
+            sample_moving(tr, lg, t, ref);
             return;
         }
         if (t < lg->t_end + lg->turn_duration) {
-            /* turning in place at the leg's end */
-            float send = lg->s_begin + lg->ds * (float)(lg->n_knots - 1);
-            ref->s = send;
-            amr_traj_point(tr, send - 1e-6f, &ref->x, &ref->y, &ref->theta, &k);
-            float wp;
-            float T = turn_time(&tr->lim, lg->turn_after, &wp);
-            float tau = t - lg->t_end, a = tr->lim.alpha_max;
-            float sgn = lg->turn_after > 0.0f ? 1.0f : -1.0f;
-            float ramp = wp / a, ang, w;
-            if (tau < ramp) {
-                ang = 0.5f * a * tau * tau;
-                w = a * tau;
-            } else if (tau < T - ramp) {
-                ang = 0.5f * a * ramp * ramp + wp * (tau - ramp);
-                w = wp;
-            } else {
-                float r = T - tau;
-                ang = fabsf(lg->turn_after) - 0.5f * a * r * r;
-                w = a * r;
-            }
-            ref->theta = amr_wrap_pi(ref->theta + sgn * ang);
-            ref->w = sgn * w;
-            ref->v = 0.0f;
+            sample_turning(tr, lg, t, ref);
             return;
         }
     }
 }
 
-/* Index of the last piece with s0 <= s, or 0. */
-static uint32_t piece_at(const amr_traj_t *tr, float s)
+uint32_t amr_traj_piece_at(const amr_traj_t *tr, float s)
 {
     uint32_t i = 0, hi = tr->n_pieces;
     while (hi - i > 1u) {
@@ -525,7 +434,7 @@ static uint32_t piece_at(const amr_traj_t *tr, float s)
     return i;
 }
 
-static float piece_distance(const amr_traj_t *tr, const amr_piece_t *p, float x, float y)
+static float piece_distance(const amr_piece_t *p, float x, float y)
 {
     if (p->kind == AMR_PIECE_LINE) {
         float ux = amr_cosf(p->heading0), uy = amr_sinf(p->heading0);
@@ -533,21 +442,7 @@ static float piece_distance(const amr_traj_t *tr, const amr_piece_t *p, float x,
         t = t < 0.0f ? 0.0f : (t > p->length ? p->length : t);
         return amr_normf(x - (p->x0 + t * ux), y - (p->y0 + t * uy));
     }
-    float r = 1.0f / p->curvature;
-    float cx = p->x0 - r * amr_sinf(p->heading0), cy = p->y0 + r * amr_cosf(p->heading0);
-    /* angle of the point around the centre, relative to the start */
-    float a_start = amr_atan2f(p->y0 - cy, p->x0 - cx);
-    float a = amr_wrap_pi(amr_atan2f(y - cy, x - cx) - a_start);
-    float sweep = p->length * p->curvature; /* signed */
-    bool inside = sweep > 0.0f ? (a >= 0.0f && a <= sweep) : (a <= 0.0f && a >= sweep);
-    if (inside) {
-        return fabsf(amr_normf(x - cx, y - cy) - fabsf(r));
-    }
-    float ex, ey, h, k;
-    amr_traj_point(tr, p->s0 + p->length, &ex, &ey, &h, &k);
-    float d = amr_normf(x - p->x0, y - p->y0);
-    float d2 = amr_normf(x - ex, y - ey);
-    return d2 < d ? d2 : d;
+    return amr_traj_spiral_distance(p, x, y);
 }
 
 static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t first, uint32_t last)
@@ -566,7 +461,7 @@ static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t firs
         if (lower > best + 1e-3f) {
             continue;
         }
-        float d = piece_distance(tr, p, x, y);
+        float d = piece_distance(p, x, y);
         if (d < best) {
             best = d;
         }
@@ -584,5 +479,5 @@ float amr_traj_distance_near(const amr_traj_t *tr, float x, float y, float s_lo,
     if (tr->n_pieces == 0u) {
         return distance_over(tr, x, y, 0u, 0u);
     }
-    return distance_over(tr, x, y, piece_at(tr, s_lo), piece_at(tr, s_hi));
+    return distance_over(tr, x, y, amr_traj_piece_at(tr, s_lo), amr_traj_piece_at(tr, s_hi));
 }

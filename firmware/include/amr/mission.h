@@ -7,6 +7,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "amr/brake.h"
 #include "amr/config.h"
 #include "amr/planner.h"
 #include "amr/tracker.h"
@@ -205,6 +206,11 @@ typedef struct {
     amr_path_job_t path_job;     /* its tracking margin's tries */
     uint32_t plan_periods;       /* periods spent in PLAN, every plan */
     uint32_t plan_restarts;      /* plans begun again: the map changed meanwhile */
+    /* planned stops (amr/brake.h, mission_brake.c) */
+    amr_brake_t brake;           /* the governor of the reference's time */
+    uint32_t immediate_stops;    /* motor stops from beyond a_max Ts or alpha_max Ts (not braked) */
+    int16_t stop_pending;        /* AMR_MISSION_EV_* of a replan or move aside that waits
+                                    until the governor has braked to rest; 0: none */
 } amr_mission_t;
 
 /* plan_phase: the next period of PLAN begins a plan; a path is being
@@ -269,10 +275,11 @@ amr_err_t amr_mission_path_step(amr_path_job_t *j, amr_planner_t *pl, uint32_t b
                                 uint32_t *used);
 
 /* Asks a tracking mission to plan again from where the robot is (an
- * operator's or a supervisor's request): as a drift replan, it stops,
- * reports REPLAN (code AMR_MISSION_EV_REQUEST) and plans in the coming
- * steps; counted in replans (beyond max_replans it faults,
- * AMR_ERR_GAVE_UP). AMR_ERR_STATE when it is not tracking. */
+ * operator's or a supervisor's request): as a drift replan, it brakes to
+ * rest along the path (amr/brake.h), reports REPLAN (code
+ * AMR_MISSION_EV_REQUEST) and plans in the coming steps; counted in
+ * replans (beyond max_replans it faults, AMR_ERR_GAVE_UP). AMR_ERR_STATE
+ * when it is not tracking. */
 amr_err_t amr_mission_replan(amr_mission_t *m);
 
 /* One control period: reads the pose, plans or computes and sends the
