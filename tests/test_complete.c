@@ -25,6 +25,7 @@
 #include "amr/planner.h"
 #include "amr/refine.h"
 #include "amr_check.h"
+#include "plan_request.h"
 #include "check_loop.h"
 #include "map_load.h"
 #include "ref_geom.h"
@@ -157,21 +158,6 @@ static amr_problem_t problem(const amr_map_t *m, float sx, float sy, float gx, f
     return p;
 }
 
-static amr_plan_request_t request(const amr_map_t *m, float sx, float sy, float gx, float gy, float c)
-{
-    amr_plan_request_t r;
-    memset(&r, 0, sizeof r);
-    r.map = m;
-    r.start[0] = sx;
-    r.start[1] = sy;
-    r.goal[0] = gx;
-    r.goal[1] = gy;
-    r.clearance = c;
-    r.algo = AMR_ALGO_HFAMCPSO;
-    r.seed = 1;
-    return r;
-}
-
 /* The default planner finds a path exactly where grid A* does (both
  * memories), proves "not connected" exactly where A* finds none, never
  * reports a colliding path, never a longer one than its seed, and with host
@@ -199,7 +185,7 @@ START_TEST(planner_complete_against_grid_astar)
                        pair, (int)ref);
             for (int host = 0; host < 2; ++host) {
                 use_host_memory(host);
-                amr_plan_request_t r = request(&m, sx, sy, gx, gy, c);
+                amr_plan_request_t r = plan_request(&m, sx, sy, gx, gy, c);
                 amr_plan_result_t out;
                 amr_err_t err = amr_plan(&g_pl, &r, NULL, 0, &out);
                 ++runs;
@@ -344,7 +330,7 @@ START_TEST(fallback_maze_fixture)
     ck_assert_int_eq(amr_host_map_load(AMR_SOURCE_DIR "/maps/fallback_maze.yaml", &hm, msg, sizeof msg),
                      AMR_OK);
     use_host_memory(false);
-    amr_plan_request_t r = request(&hm.map, 0.15f, 6.15f, 1.15f, 4.15f, 0.0f);
+    amr_plan_request_t r = plan_request(&hm.map, 0.15f, 6.15f, 1.15f, 4.15f, 0.0f);
     amr_plan_result_t out;
     loop_check_t lc = LOOP_CHECK_INIT;
     /* the flood's path through the maze takes 126 points: a built-in path
@@ -386,7 +372,7 @@ START_TEST(blocked_endpoints_are_proofs)
     for (int cy = 10; cy < 30; ++cy) amr_map_set(&m, 20, cy, true);
     for (int host = 0; host < 2; ++host) {
         use_host_memory(host);
-        amr_plan_request_t r = request(&m, 2.0f, 2.0f, 2.05f, 2.0f, 0.1f); /* goal 0.05 from the wall */
+        amr_plan_request_t r = plan_request(&m, 2.0f, 2.0f, 2.05f, 2.0f, 0.1f); /* goal 0.05 from the wall */
         r.goal[0] = 1.95f;
         r.goal[1] = 1.5f;
         r.start[0] = 2.03f; /* 0.03 m from the wall at x = 2.0 .. 2.1 */

@@ -14,6 +14,7 @@
 #include "amr/mission.h"
 #include "amr/planner.h"
 #include "amr_check.h"
+#include "plan_request.h"
 #include "hal_host.h"
 #include "map_load.h"
 
@@ -93,14 +94,7 @@ static uint32_t check_sliced(const amr_plan_request_t *req, const char *what)
 static amr_plan_request_t request(const amr_map_t *m, float sx, float sy, float gx, float gy,
                                   float c, amr_algo_t algo, uint32_t seed)
 {
-    amr_plan_request_t r;
-    memset(&r, 0, sizeof r);
-    r.map = m;
-    r.start[0] = sx;
-    r.start[1] = sy;
-    r.goal[0] = gx;
-    r.goal[1] = gy;
-    r.clearance = c;
+    amr_plan_request_t r = plan_request(m, sx, sy, gx, gy, c);
     r.algo = algo;
     r.seed = seed;
     return r;
