@@ -216,13 +216,18 @@ static amr_err_t command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *o
 /* The deadbeat (turn, distance) from a pose to a target (Eq. 5 then Eqs.
  * 3-4: turn to the chord, then drive along it), backing up to a target
  * less than 0.05 m behind; in place (target closer than 0.1 mm) the turn
- * to its heading. */
-static void chord_move(const amr_pose_t *p, float tx, float ty, float ttheta, float *turn,
-                       float *dist)
+ * to its heading ttheta. Below AMR_TRACKER_SHORT_CHORD the chord's
+ * direction is ill-conditioned (a lateral offset e turns it by e / d: the
+ * float rounding of a pose, 1e-5 m, would turn the robot by 0.1 rad where
+ * it creeps 0.1 mm at the end of a leg): there the robot turns to the
+ * heading half-way through the period, hmid, and drives the chord's
+ * projection on it. */
+static void chord_move(const amr_pose_t *p, float tx, float ty, float ttheta, float hmid,
+                       float *turn, float *dist)
 {
     float dx = tx - p->x, dy = ty - p->y;
     float d = amr_normf(dx, dy);
-    if (d > 1e-4f) {
+    if (d > AMR_TRACKER_SHORT_CHORD) {
         float t = amr_wrap_pi(amr_atan2f(dy, dx) - p->theta);
         if (fabsf(t) > 0.5f * AMR_PI_F && d <= 0.05f) {
             /* a small overshoot: back up rather than spin round (further
@@ -233,9 +238,26 @@ static void chord_move(const amr_pose_t *p, float tx, float ty, float ttheta, fl
         }
         *turn = t;
         *dist = d;
+    } else if (d > 1e-4f) {
+        *turn = amr_wrap_pi(hmid - p->theta);
+        *dist = dx * amr_cosf(hmid) + dy * amr_sinf(hmid);
     } else {
         *turn = amr_wrap_pi(ttheta - p->theta);
         *dist = 0.0f;
+    }
+}
+
+/* Eqs. 23-24 on a reference sample: its derivatives x' = v cos th,
+ * y' = v sin th, x'' = a cos th - v^2 kappa sin th, y'' = a sin th +
+ * v^2 kappa cos th into (V, w); at rest (Eq. 24 undefined) the sample's
+ * own turn rate. */
+static void twist_of(const amr_traj_ref_t *r, float *v, float *w)
+{
+    float c = amr_cosf(r->theta), sn = amr_sinf(r->theta), vv = r->v * r->v * r->kappa;
+    float xd = r->v * c, yd = r->v * sn, xdd = r->a * c - vv * sn, ydd = r->a * sn + vv * c;
+    if (amr_twist_from_derivatives(xd, yd, xdd, ydd, v, w) != AMR_OK || !(r->v > 1e-6f)) {
+        *v = r->v > 0.0f ? r->v : 0.0f;
+        *w = r->w;
     }
 }
 
@@ -279,19 +301,36 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     }
     const float ts = tk->ts;
     float g = tk->gain;
-    /* feed-forward: the reference's own motion over the period (a robot on
-     * the deadbeat path drives its chords and turns by its heading change) */
-    float ff_turn = amr_wrap_pi(next->theta - now->theta);
+    /* feed-forward, Eqs. 23-24 on the reference (twist_of), as the
+     * discrete plant needs it: the speed over the period (below); the turn
+     * rate at its start, which on the deadbeat path is the turn from one
+     * chord's direction to the next (they are the headings half a period
+     * either side of it), and in place the mean of the two ends' rates */
+    float v0, w0, v1, w1;
+    twist_of(now, &v0, &w0);
+    twist_of(next, &v1, &w1);
+    /* V of Eq. 23 is ds/dt: over the period its mean is the arc length
+     * the reference advances (exact where the profile's acceleration
+     * changes inside the period, which the two ends' mean is not); and the
+     * plant drives chords, one of arc length l at curvature k being
+     * l (1 - (k l)^2 / 24) long, to fourth order */
+    float ds = next->s - now->s;
+    float v_ff = ds >= 0.0f ? ds / ts : 0.5f * (v0 + v1);
+    float kl = 0.5f * (now->kappa + next->kappa) * v_ff * ts;
+    v_ff *= 1.0f - kl * kl / 24.0f;
+    float w_ff = now->v > 1e-6f ? w0 : 0.5f * (w0 + w1);
     float ff_dist = amr_distf(now->x, now->y, next->x, next->y);
+    float hmid = amr_wrap_pi(now->theta + 0.5f * amr_wrap_pi(next->theta - now->theta));
     float turn, dist;
-    /* the deadbeat move from where the robot is */
-    chord_move(pose, next->x, next->y, next->theta, &turn, &dist);
+    /* feedback: gain of the difference to the deadbeat move from where the
+     * robot is (1: the deadbeat move itself) */
+    chord_move(pose, next->x, next->y, next->theta, hmid, &turn, &dist);
     if (tk->lossy > 0u) {
         lossy_move(pose, now, next, ff_dist, &turn, &dist);
         g = g < AMR_TRACKER_LOSS_GAIN ? g : AMR_TRACKER_LOSS_GAIN;
     }
-    float v = (ff_dist + g * (dist - ff_dist)) / ts;
-    float w = (ff_turn + g * amr_wrap_pi(turn - ff_turn)) / ts;
+    float v = v_ff + g * (dist / ts - v_ff);
+    float w = w_ff + g * amr_wrap_pi(turn - w_ff * ts) / ts;
     return command(tk, v, w, out);
 }
 

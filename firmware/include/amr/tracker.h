@@ -44,6 +44,11 @@
 #define AMR_TRACKER_LOSS_SPEED 0.5f
 #define AMR_TRACKER_LOSS_RAMP 10u
 
+/* Below this chord (m) the deadbeat move turns to the reference's heading
+ * half-way through the period instead of the chord's direction, which a
+ * lateral offset of e turns by e / d (amr_tracker_track). */
+#define AMR_TRACKER_SHORT_CHORD 5e-3f
+
 /* A wheel command as the tracker sent it (m/s), for the predictor. */
 typedef struct {
     float v_r, v_l;
