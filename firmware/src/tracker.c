@@ -320,7 +320,13 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     v_ff *= 1.0f - kl * kl / 24.0f;
     float w_ff = now->v > 1e-6f ? w0 : 0.5f * (w0 + w1);
     float ff_dist = amr_distf(now->x, now->y, next->x, next->y);
-    float hmid = amr_wrap_pi(now->theta + 0.5f * amr_wrap_pi(next->theta - now->theta));
+    /* the heading to drive a short chord on: half-way through the period
+     * while the reference moves all through it, else where it ends (a
+     * period in which a leg ends at a sharp corner and the turn in place
+     * begins, or the turn ends and the next leg begins) */
+    float hmid = now->v > 1e-6f && next->v > 1e-6f
+                     ? amr_wrap_pi(now->theta + 0.5f * amr_wrap_pi(next->theta - now->theta))
+                     : next->theta;
     float turn, dist;
     /* feedback: gain of the difference to the deadbeat move from where the
      * robot is (1: the deadbeat move itself) */
