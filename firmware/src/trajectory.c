@@ -204,9 +204,10 @@ static void pieces_and_legs(amr_traj_t *tr, const corners_t *k, legs_t *legs)
     ++legs->n;
 }
 
-/* Caps the speed at half its present value at the knots within one knot
- * of the arc-length range [s_a, s_b] of a chord that collides. */
-static void halve_speed_near(amr_traj_t *tr, float s_a, float s_b)
+/* Caps the speed at f times its present value at the knots within one
+ * knot of the arc-length range [s_a, s_b] of a chord that collides (f
+ * 1/2) or whose command breaks a limit. */
+static void scale_speed_near(amr_traj_t *tr, float s_a, float s_b, float f)
 {
     for (uint32_t j = 0; j < tr->n_legs; ++j) {
         const amr_leg_t *lg = &tr->leg[j];
@@ -214,43 +215,104 @@ static void halve_speed_near(amr_traj_t *tr, float s_a, float s_b)
             float s = lg->s_begin + lg->ds * (float)i;
             if (s >= s_a - lg->ds && s <= s_b + lg->ds) {
                 float cur = tr->v[lg->knot0 + i];
-                float half = 0.5f * (cur > 1e-3f ? cur : 1e-3f) / tr->lim.v_max * 65535.0f;
-                tr->cap[lg->knot0 + i] = (uint16_t)(half < 1.0f ? 1.0f : half); /* rounded down */
+                float capped = f * (cur > 1e-3f ? cur : 1e-3f) / tr->lim.v_max * 65535.0f;
+                uint16_t *cap = &tr->cap[lg->knot0 + i];
+                uint16_t q = (uint16_t)(capped < 1.0f ? 1.0f : capped); /* rounded down */
+                *cap = *cap == 0u || q < *cap ? q : *cap;
             }
         }
     }
 }
 
-/* The timing, then the check of the chords the robot drives between the
- * samples at k ts: where one collides, the speed near it is halved and
- * the profile rebuilt, for at most 12 rounds (then AMR_ERR_NO_PATH). */
+/* What the robot is commanded over one period on the reference: on the
+ * exact plant (Eqs. 3-5: turn first, then drive) the deadbeat tracker
+ * turns to the chord a -> b and drives its length, so its speed is the
+ * chord over Ts and its turn rate the change of the chords' directions
+ * (*phi, the previous one's; a chord under AMR_TRACKER_SHORT_CHORD-like
+ * 5 mm is driven on the reference's heading). Returns the largest ratio
+ * of a command to its limit: speed, turn rate, each wheel's speed, and
+ * from the previous command (*v1, *w1) the accelerations and each wheel's
+ * torque (Eqs. 25-30). The windows of the two differ by half a period,
+ * so a reference at a limit can ask a little more of a period. */
+static float period_excess(const amr_traj_limits_t *lim, const amr_traj_ref_t *a,
+                           const amr_traj_ref_t *b, float *phi, float *v1, float *w1)
+{
+    const float ts = lim->ts;
+    float d = amr_normf(b->x - a->x, b->y - a->y);
+    float dir = d > 5e-3f ? amr_atan2f(b->y - a->y, b->x - a->x) : b->theta;
+    float v = d / ts, w = amr_wrap_pi(dir - *phi) / ts;
+    float acc = (v - *v1) / ts, alpha = (w - *w1) / ts;
+    float rm = lim->r * lim->M, ki = 2.0f * lim->r / lim->L * lim->I;
+    float tau = 0.5f * (fabsf(rm * acc) + fabsf(ki * alpha));
+    float q = v / lim->v_max;
+    float r[] = {fabsf(w) / lim->w_max, (v + 0.5f * fabsf(w) * lim->L) / lim->wheel_max,
+                 fabsf(acc) / lim->a_max, fabsf(alpha) / lim->alpha_max, tau / lim->torque_max};
+    for (unsigned i = 0; i < sizeof r / sizeof r[0]; ++i) {
+        q = r[i] > q ? r[i] : q;
+    }
+    *phi = dir;
+    *v1 = v;
+    *w1 = w;
+    return q;
+}
+
+/* Rounds of the check after the profile; a round that only finds
+ * commands beyond a limit (no collision) slows down near them, for at
+ * most AMR_TRAJ_LIMIT_ROUNDS rounds. Only a period that moves at 2 cm/s
+ * or more at both ends is slowed down: one that ends or begins a turn in
+ * place, or holds a whole short leg between two, is not mended by it. */
+#define AMR_TRAJ_LIMIT_ROUNDS 6u
+
+/* One round of the check of the periods: each chord's collision (halved
+ * near it) and its commands' limits (scaled down near it); *collided,
+ * *limited say what was found. */
+static void check_periods(amr_traj_t *tr, const amr_map_t *map, float c_chord, bool *collided,
+                          bool *limited)
+{
+    const float ts = tr->lim.ts;
+    amr_traj_ref_t a, b;
+    amr_traj_sample(tr, 0.0f, &a);
+    float phi = a.theta, v1 = 0.0f, w1 = 0.0f;
+    *collided = *limited = false;
+    for (uint32_t k = 1; !a.done; ++k) {
+        amr_traj_sample(tr, (float)k * ts, &b);
+        if (!amr_segment_free(map, a.x, a.y, b.x, b.y, c_chord)) {
+            *collided = true;
+            scale_speed_near(tr, a.s, b.s, 0.5f);
+        }
+        float q = period_excess(&tr->lim, &a, &b, &phi, &v1, &w1);
+        if (q > 1.0f + 1e-4f && a.v > 0.02f && b.v > 0.02f) {
+            *limited = true;
+            scale_speed_near(tr, a.s, b.s, 1.0f / (q * (1.0f + 1e-3f)));
+        }
+        a = b;
+    }
+}
+
+/* The timing, then the check of the periods the robot drives between the
+ * samples at k ts (check_periods): where a chord collides, the speed near
+ * it is halved and the profile rebuilt, for at most 12 rounds (then
+ * AMR_ERR_NO_PATH); where a period's command breaks a limit it is slowed
+ * down likewise, for at most AMR_TRAJ_LIMIT_ROUNDS rounds (then left). */
 static amr_err_t time_and_check_chords(amr_traj_t *tr, const amr_map_t *map, float c,
                                        const legs_t *legs)
 {
-    const float ts = tr->lim.ts;
     amr_err_t err = build_profile(tr, legs->len, legs->turn, legs->n);
     /* The samples are recomputed from the curve (sin, cos), a few 1e-7 m
      * off a path that may touch the clearance exactly: check the chords
      * with DESIGN.md's float allowance (they stay within 1e-5 m of c). */
     const float c_chord = c > 8e-6f ? c - 8e-6f : 0.0f;
+    uint32_t limit_rounds = 0;
     for (uint32_t round = 0; err == AMR_OK; ++round) {
-        bool clear = true;
-        amr_traj_ref_t a, b;
-        amr_traj_sample(tr, 0.0f, &a);
-        for (uint32_t k = 1; !a.done; ++k) {
-            amr_traj_sample(tr, (float)k * ts, &b);
-            if (!amr_segment_free(map, a.x, a.y, b.x, b.y, c_chord)) {
-                clear = false;
-                halve_speed_near(tr, a.s, b.s);
-            }
-            a = b;
-        }
-        if (clear) {
+        bool collided, limited;
+        check_periods(tr, map, c_chord, &collided, &limited);
+        if (!collided && (!limited || limit_rounds >= AMR_TRAJ_LIMIT_ROUNDS)) {
             break;
         }
-        if (round >= 12) {
+        if (collided && round >= 12) {
             return AMR_ERR_NO_PATH;
         }
+        limit_rounds += limited ? 1u : 0u;
         tr->slowdowns++;
         err = build_profile(tr, legs->len, legs->turn, legs->n);
     }
@@ -263,7 +325,9 @@ amr_err_t amr_traj_build(amr_traj_t *tr, const amr_map_t *map, float c, const fl
     if (tr == NULL || map == NULL || xy == NULL || lim == NULL || n < 2 ||
         n > AMR_TRAJ_MAX_POINTS || !(c >= 0.0f) || !(lim->v_max > 0.0f) ||
         !(lim->a_max > 0.0f) || !(lim->wheel_max > 0.0f) || !(lim->alpha_max > 0.0f) ||
-        !(lim->L > 0.0f) || !(lim->fillet_max >= 0.0f) || !(lim->ts > 0.0f)) {
+        !(lim->L > 0.0f) || !(lim->fillet_max >= 0.0f) || !(lim->ts > 0.0f) ||
+        !(lim->w_max > 0.0f) || !(lim->torque_max > 0.0f) || !(lim->r > 0.0f) ||
+        !(lim->M > 0.0f) || !(lim->I > 0.0f)) {
         return AMR_ERR_ARG;
     }
     memset(tr, 0, sizeof *tr);

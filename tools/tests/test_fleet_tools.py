@@ -134,5 +134,11 @@ def test_a_replan_shares_a_new_trajectory(amr_sim: str, tmp_path) -> None:
                         "--lcm-url", "none", "--log", log], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     trs = read_log(log)["AMR0/TRAJ"]
-    assert [t.seq for t in trs] == [1, 2]
-    assert trs[1].utime > trs[0].utime
+    # the plan's, then the ones shared while it brakes to rest for the
+    # replan (each a new timing: the TRAJ is where the robot will be by the
+    # clock) and the replan's
+    seqs = [t.seq for t in trs]
+    assert seqs == list(range(1, len(seqs) + 1)) and len(seqs) >= 2
+    assert all(b.utime > a.utime for a, b in zip(trs, trs[1:]))
+    # the last, the replan's, starts where the robot stopped, far from the start
+    assert math.dist((trs[-1].x[0], trs[-1].y[0]), (trs[0].x[0], trs[0].y[0])) > 0.5

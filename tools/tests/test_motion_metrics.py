@@ -141,9 +141,11 @@ def test_case_b_metrics_match_the_log_per_robot(amr_sim, tmp_path):
     assert len(out["robots"]) == 2
     for r in out["robots"]:
         check_against_log(r, cmds[r["id"]])
-    # a robot that stops from speed in one period: its stop counts (|a| = v / Ts > a_max)
-    assert max(r["max_linear_acceleration"] for r in out["robots"]) > 1.0
-    assert sum(r["limit_violations"] for r in out["robots"]) > 0
+    # the robot that holds for the other brakes to rest along its path within the limits
+    # (issue 15 item 5; before, it stopped from speed in one period, |a| = v / Ts = 2 m/s^2)
+    assert max(r["max_linear_acceleration"] for r in out["robots"]) <= 0.5 * (1 + 1e-3)
+    assert sum(r["limit_violations"] for r in out["robots"]) == 0
+    assert sum(r["peer_holds"] for r in out["robots"]) > 0
 
 
 def synthetic(v: list[float], w: list[float], L: float = 0.25) -> Commands:

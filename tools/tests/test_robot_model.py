@@ -217,7 +217,9 @@ def test_scenario_field_relative_and_option_overrides(amr_sim: str, tmp_path) ->
     assert strip(plain) == strip(o)
     # the body's inertia changes the torques, not the motion
     assert [r["final_pose"] for r in j["robots"]] == [r["final_pose"] for r in o["robots"]]
-    assert j["robots"][0]["peak_wheel_torque"][0] < o["robots"][0]["peak_wheel_torque"][0] / 10
+    # the disc's I is 40 x smaller; the linear part of the torque (r M a / 2 = 0.0099 N m
+    # at a_max) is the same for both
+    assert j["robots"][0]["peak_wheel_torque"][0] < o["robots"][0]["peak_wheel_torque"][0] / 5
 
 
 def test_scenario_field_bad_path_and_bad_model(amr_sim: str, tmp_path) -> None:

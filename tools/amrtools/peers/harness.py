@@ -40,9 +40,9 @@ LIB_HOST_SOURCES = _loader_sources() + ("bench/peers/peer_cost.c",)
 def lib_sources() -> list[str]:
     """Absolute paths of the library's C sources."""
     fw = os.path.join(REPO, "firmware", "src")
-    core = sorted(os.path.join(fw, f) for f in os.listdir(fw)  # not the mission layer (hal.h)
-                  if f.endswith(".c") and f not in ("mission.c", "mission_config.c", "mission_telemetry.c", "mission_schedule.c", "mission_path.c", "robot_model.c", "drive.c",
-                                                     "peers.c", "aside.c"))
+    hal_layer = ("robot_model.c", "drive.c", "peers.c", "aside.c")  # and mission*.c: hal.h
+    core = sorted(os.path.join(fw, f) for f in os.listdir(fw)
+                  if f.endswith(".c") and not f.startswith("mission") and f not in hal_layer)
     return core + [os.path.join(REPO, s) for s in LIB_HOST_SOURCES]
 # The C flags of amr_core (CMakeLists.txt, amr_strict; host-release -O2).
 LIB_CFLAGS = ("-std=c99", "-O2", "-DNDEBUG", "-ffp-contract=off", "-fno-fast-math",
