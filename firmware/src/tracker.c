@@ -319,6 +319,13 @@ amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr
     float kl = 0.5f * (now->kappa + next->kappa) * v_ff * ts;
     v_ff *= 1.0f - kl * kl / 24.0f;
     float w_ff = now->v > 1e-6f ? w0 : 0.5f * (w0 + w1);
+    if (tk->lossy > 0u) {
+        /* commands are being lost or act late: lead by the reference's
+         * heading change over the period (the mean of Eq. 24's rate over
+         * it, which the lossy mode's gain and heading bound were made
+         * with), not its rate at the period's start */
+        w_ff = amr_wrap_pi(next->theta - now->theta) / ts;
+    }
     float ff_dist = amr_distf(now->x, now->y, next->x, next->y);
     /* the heading to drive a short chord on: half-way through the period
      * while the reference moves all through it, else where it ends (a

@@ -291,8 +291,12 @@ DESIGN = """\
   time: the drop + delay rows arrive in about 40 s instead of 25 s.
   Without a delay nothing changed (drop, drop + noise).
   An uncompensated delay also shows up as disagreement, which is why the
-  "not compensated" rows now arrive (gain 0.3 is stable under one period
-  of delay), with drift replans on the way.
+  "delay 1, not compensated" row arrives (gain 0.3 is stable under one
+  period of delay), with drift replans on the way. Two periods uncompensated
+  drift off the reference faster than the replans bring the robot back: it
+  gives up after max_replans (10) and faults, at rest and without a
+  collision (before issue 15 it arrived after 9; the smooth reference's
+  corners differ). A robot must be told its delay (--actuation-delay).
 - **Slip**: not modelled by the firmware (the encoders cannot see it); the
   feedback, the hold of the reference and the replan absorb it.
 - **A replan that starts inside the clearance** is still refused (the mission
