@@ -1,14 +1,15 @@
 /* Closed-loop tracking of the timed reference (issue 4).
  *
- * Feed-forward: the inverse of the discrete kinematic model (Eqs. 3-5):
- * the (v, w) that carries the robot from its measured pose to the
- * reference's next sample within one period Ts (heading to the chord
- * direction, speed to the chord length); in place, the turn to the next
- * reference heading. Because it starts from the measured pose, it is also
- * the pose-error feedback: an error is removed within one period, scaled by
- * `gain` (1 = deadbeat; lower values trade speed for noise rejection).
- * The wheel speeds and torques then follow from the inverse dynamic model
- * (Eqs. 25-30) and are saturated with yaw priority. */
+ * Feed-forward through Eqs. 23-24 from the reference's derivatives, plus
+ * feedback: `gain` of the difference to the deadbeat move, the inverse of
+ * the discrete kinematic model (Eqs. 3-5: the (v, w) that carries the robot
+ * from its measured pose to the reference's next sample within one period
+ * Ts, heading to the chord direction, speed to the chord length; in place,
+ * the turn to the next reference heading). At gain 1 (deadbeat) an error
+ * is removed within one period; lower values trade speed for noise
+ * rejection (amr_tracker_track). The wheel speeds and torques then follow
+ * from the inverse dynamic model (Eqs. 25-30) and are saturated with yaw
+ * priority. */
 #ifndef AMR_TRACKER_H
 #define AMR_TRACKER_H
 
@@ -153,27 +154,25 @@ bool amr_tracker_in_flight_free(const amr_tracker_t *tk, const amr_map_t *map, f
  * act (the measured pose, or amr_tracker_predict's prediction under an
  * actuation delay), the reference the previous command aimed at (`now`)
  * and the reference at the END of the period (`next`); the command is
- * recorded for the predictor. Feed-forward plus partial feedback.
- * Feed-forward: the reference's own motion from `now` to `next`: its
- * heading change and chord length, which is what a robot on the deadbeat
- * path turns and drives; feedback: `gain` of the difference between that
- * and the deadbeat move (turn to the chord, drive its length) from the
- * measured pose. On the reference it is the deadbeat command (zero tracking error);
+ * recorded for the predictor. Feed-forward plus feedback
+ * (docs/equations.md, "Tracking"). Feed-forward through Eqs. 23-24
+ * (amr_twist_from_derivatives on the samples' v, a, theta, kappa): the
+ * turn rate of Eq. 24 at `now` (in place, the mean of the two samples'
+ * rates; in the lossy mode, the reference's heading change over the
+ * period), the speed the mean of Eq. 23 over the period (the arc length
+ * advanced over Ts) shortened to the chord the plant drives. Feedback:
+ * `gain` of the difference between that and the deadbeat move from the
+ * pose (turn to the chord to `next`, drive its length; a chord under
+ * AMR_TRACKER_SHORT_CHORD on the heading half-way through the period, or
+ * at its end where a turn in place begins or ends in it). With gain 1 the
+ * command is the deadbeat move (zero tracking error on the exact plant);
  * otherwise the turn and the distance errors shrink by (1 - gain) per
  * period. Under pose noise of std sigma the error settles near
  * sigma sqrt(g / (2 - g)). Without compensation, one period of command
  * delay makes the error loop e' = e - g e_prev, stable only for g < 1;
- * given the predicted pose it is e' = (1 - g) e again. With gain 1 and
- * now = next (no feed-forward) it is exactly the deadbeat move from the
- * pose: turn to the chord and drive its length in one period (a target
- * less than 0.05 m behind is backed up to, one further behind turned
- * round to; within 0.1 mm, the turn to next's heading). */
-/* The wheel command for platform speeds (v, w) as they are (no reference,
- * no feedback): saturated with yaw priority, through Eqs. 25-30, recorded
- * for the predictor. For the mission's governed turn in place
- * (amr_brake_turn_rate). AMR_ERR_ARG for non-finite input. */
-amr_err_t amr_tracker_command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *out);
-
+ * given the predicted pose it is e' = (1 - g) e again. A target less than
+ * 0.05 m behind is backed up to, one further behind turned round to;
+ * within 0.1 mm, the turn to next's heading. */
 amr_err_t amr_tracker_track(amr_tracker_t *tk, const amr_pose_t *pose, const amr_traj_ref_t *now,
                             const amr_traj_ref_t *next, amr_wheel_cmd_t *out);
 
