@@ -150,6 +150,12 @@ uint32_t amr_tracker_in_flight(const amr_tracker_t *tk, amr_pose_t *p);
 bool amr_tracker_in_flight_free(const amr_tracker_t *tk, const amr_map_t *map, float c,
                                 const amr_pose_t *here);
 
+/* The wheel command for platform speeds (v, w) as they are (no reference,
+ * no feedback): saturated with yaw priority, through Eqs. 25-30, recorded
+ * for the predictor. For the mission's governed turn in place
+ * (amr_brake_turn_rate). AMR_ERR_ARG for non-finite input. */
+amr_err_t amr_tracker_command(amr_tracker_t *tk, float v, float w, amr_wheel_cmd_t *out);
+
 /* The wheel command for the coming period, from the pose at which it will
  * act (the measured pose, or amr_tracker_predict's prediction under an
  * actuation delay), the reference the previous command aimed at (`now`)
