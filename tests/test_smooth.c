@@ -312,6 +312,49 @@ START_TEST(accel_range_by_hand)
 }
 END_TEST
 
+/* amr_traj_distance against brute force: the nearest of the curve's
+ * points every 0.2 mm, for points scattered up to 0.5 m around it (the
+ * brute force overestimates by at most (0.1 mm)^2 / (2 d)). */
+START_TEST(distance_matches_brute_force)
+{
+    amr_map_t m;
+    empty_map(&m);
+    amr_traj_limits_t lim;
+    amr_traj_limits_default(&lim);
+    float xy[2 * 6];
+    zigzag(xy, 6, 5u);
+    ck_assert_int_eq(amr_traj_build(&g_tr, &m, 0.15f, xy, 6, &lim), AMR_OK);
+    static float cx[60000], cy[60000];
+    uint32_t n = 0;
+    ck_assert_double_lt(g_tr.length, 11.9);
+    for (double s = 0.0; s <= g_tr.length && n + 1u < 60000u; s += 2e-4) {
+        float h, k;
+        amr_traj_point(&g_tr, (float)s, &cx[n], &cy[n], &h, &k);
+        ++n;
+    }
+    float h_end, k_end; /* and the goal itself */
+    amr_traj_point(&g_tr, g_tr.length, &cx[n], &cy[n], &h_end, &k_end);
+    ++n;
+    uint32_t seed = 99u;
+    double worst = 0.0;
+    for (int i = 0; i < 300; ++i) {
+        seed = seed * 1103515245u + 12345u;
+        uint32_t j = (seed >> 8) % n;
+        seed = seed * 1103515245u + 12345u;
+        double ang = (double)((seed >> 8) % 6283u) / 1000.0;
+        seed = seed * 1103515245u + 12345u;
+        double r = 0.5 * (double)((seed >> 8) % 1000u) / 1000.0;
+        float px = cx[j] + (float)(r * cos(ang)), py = cy[j] + (float)(r * sin(ang));
+        double brute = 1e9;
+        for (uint32_t q = 0; q < n; ++q) brute = fmin(brute, hypot(px - cx[q], py - cy[q]));
+        double d = amr_traj_distance(&g_tr, px, py);
+        double e = fabs(d - brute) - (brute > 1e-3 ? 1e-8 / (2.0 * brute) : 1e-4);
+        worst = fmax(worst, e);
+    }
+    ck_assert_msg(worst <= 1e-5, "distance off the brute force by %g m", worst);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("smooth");
@@ -323,6 +366,7 @@ static Suite *suite(void)
     tcase_add_test(tc, reference_derivatives_match_its_samples);
     tcase_add_test(tc, turn_in_place_under_w_max_and_torque);
     tcase_add_test(tc, accel_range_by_hand);
+    tcase_add_test(tc, distance_matches_brute_force);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -509,6 +509,15 @@ static float piece_distance(const amr_piece_t *p, float x, float y)
     return amr_traj_spiral_distance(p, x, y);
 }
 
+/* Distance from (x, y) to the segment (ax, ay) - (bx, by). */
+static float chord_distance(float ax, float ay, float bx, float by, float x, float y)
+{
+    float dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+    float t = l2 > 0.0f ? ((x - ax) * dx + (y - ay) * dy) / l2 : 0.0f;
+    t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+    return amr_normf(x - (ax + t * dx), y - (ay + t * dy));
+}
+
 static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t first, uint32_t last)
 {
     if (tr->n_pieces == 0) {
@@ -524,6 +533,17 @@ static float distance_over(const amr_traj_t *tr, float x, float y, uint32_t firs
         float lower = amr_normf(x - p->x0, y - p->y0) - p->length;
         if (lower > best + 1e-3f) {
             continue;
+        }
+        if (p->kind == AMR_PIECE_SPIRAL && i + 1u < tr->n_pieces) {
+            /* nor further from its chord (to the next piece's start) than
+             * (1 - cos a) / K, a = K length / 2 its turn: cheaper than
+             * its distance, which integrates it */
+            const amr_piece_t *q = &tr->piece[i + 1u];
+            float K = fabsf(p->curvature), a = 0.5f * K * p->length;
+            float dev = (1.0f - amr_cosf(a < AMR_PI_F ? a : AMR_PI_F)) / K;
+            if (chord_distance(p->x0, p->y0, q->x0, q->y0, x, y) - dev > best + 1e-3f) {
+                continue;
+            }
         }
         float d = piece_distance(p, x, y);
         if (d < best) {

@@ -169,31 +169,42 @@ float amr_traj_fillet_radius(const amr_map_t *map, float c, float vx, float vy, 
 }
 
 /* Nearest point of a spiral piece to (x, y): the nearest vertex of its
- * inscribed polyline (8 chords), then Newton on (P(u) - X) . T(u) = 0
+ * inscribed polyline (4 chords), then Newton on (P(u) - X) . T(u) = 0
  * (derivative 1 + k (P - X) . N); the ends as candidates too. */
 float amr_traj_spiral_distance(const amr_piece_t *p, float x, float y)
 {
-    const float lh = 0.5f * p->length, h = p->length / 8.0f;
-    float px = p->x0, py = p->y0, best = amr_normf(x - px, y - py), u = 0.0f;
-    for (unsigned k = 0; k < 8u; ++k) {
+    /* the inscribed polyline's vertices, every quarter (the peak is one,
+     * so each quarter lies within one half: amr_traj_spiral_move) */
+    const float lh = 0.5f * p->length, h = 0.25f * p->length;
+    float nx[5], ny[5];
+    nx[0] = p->x0;
+    ny[0] = p->y0;
+    float best = amr_normf(x - nx[0], y - ny[0]), u = 0.0f;
+    for (unsigned k = 0; k < 4u; ++k) {
         float dx, dy;
         amr_traj_spiral_move(p->heading0, p->curvature, lh, h * (float)k, h * (float)(k + 1u), &dx, &dy);
-        px += dx;
-        py += dy;
-        float d = amr_normf(x - px, y - py);
+        nx[k + 1u] = nx[k] + dx;
+        ny[k + 1u] = ny[k] + dy;
+        float d = amr_normf(x - nx[k + 1u], y - ny[k + 1u]);
         if (d < best) {
             best = d;
             u = h * (float)(k + 1u);
         }
     }
-    for (unsigned it = 0; it < 4u; ++it) {
-        float qx, qy, k, dk;
-        amr_traj_spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, &qx, &qy);
+    /* Newton from the nearest vertex, each point integrated from the
+     * vertex below it */
+    for (unsigned it = 0; it < 5u; ++it) {
+        unsigned k = (unsigned)(u / h);
+        k = k > 3u ? 3u : k;
+        float qx, qy, kap, dk;
+        amr_traj_spiral_move(p->heading0, p->curvature, lh, h * (float)k, u, &qx, &qy);
+        qx += nx[k];
+        qy += ny[k];
         float hd = p->heading0 + amr_traj_spiral_turned(p->curvature, lh, u);
         float tx = amr_cosf(hd), ty = amr_sinf(hd);
-        amr_traj_piece_curvature(p, u, &k, &dk);
+        amr_traj_piece_curvature(p, u, &kap, &dk);
         float ex = qx - x, ey = qy - y;
-        float f = ex * tx + ey * ty, df = 1.0f + k * (-ex * ty + ey * tx);
+        float f = ex * tx + ey * ty, df = 1.0f + kap * (-ex * ty + ey * tx);
         float d = amr_normf(ex, ey);
         if (d < best) best = d;
         if (!(df > 0.1f)) {
@@ -206,8 +217,5 @@ float amr_traj_spiral_distance(const amr_piece_t *p, float x, float y)
         }
         u = un;
     }
-    float qx, qy;
-    amr_traj_spiral_at(p->x0, p->y0, p->heading0, p->curvature, lh, u, &qx, &qy);
-    float d = amr_normf(qx - x, qy - y);
-    return d < best ? d : best;
+    return best;
 }

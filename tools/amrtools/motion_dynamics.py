@@ -33,6 +33,7 @@ TOPP_DS = 0.005
 TOPP_DS_RETRY = (0.0025, 0.001)
 MIN_GRID = 100
 GRID_DKAPPA = 0.25  # 1/m: the most the curvature may change between two gridpoints
+GRID_KAPPA_DS = 5e-4  # m: the spacing the curvature is measured on for that
 #: samples closer than this in arc length are one point of the geometric path (m)
 PATH_EPS = 1e-6
 #: a turn in place moves the heading by more than this (rad) without moving along the path
@@ -255,14 +256,17 @@ def topp_grid(s: np.ndarray, theta: np.ndarray, length: float, ds: float) -> np.
     GRID_DKAPPA (TOPP-RA checks its constraints at the gridpoints only: a corner curve a few
     millimetres long between two of them would be driven as if it were not there)."""
     uniform = np.linspace(0.0, length, max(MIN_GRID, int(math.ceil(length / ds))) + 1)
-    if len(s) < 3:
+    if len(s) < 3 or length < 3 * GRID_KAPPA_DS:
         return uniform
-    kappa = np.gradient(np.unwrap(theta), s)
+    # the curvature on a grid of its own (samples at rest, microns apart at a leg's ends,
+    # would turn the float rounding of theta into curvature)
+    fine = np.linspace(0.0, length, int(math.ceil(length / GRID_KAPPA_DS)) + 1)
+    kappa = np.gradient(np.interp(fine, s, np.unwrap(theta)), fine)
     variation = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(kappa)))])
     n = int(variation[-1] / GRID_DKAPPA)
     if n == 0:
         return uniform
-    extra = np.interp(np.linspace(0.0, variation[-1], n + 1), variation, s)
+    extra = np.interp(np.linspace(0.0, variation[-1], n + 1), variation, fine)
     return np.unique(np.concatenate([uniform, np.clip(extra, 0.0, length)]))
 
 
