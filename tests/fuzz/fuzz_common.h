@@ -144,6 +144,7 @@ static const char *fuzz_err_name(amr_err_t rc)
 {
     switch (rc) {
     case AMR_OK: return "AMR_OK";
+    case AMR_MORE: return "AMR_MORE";
     case AMR_ERR_ARG: return "AMR_ERR_ARG";
     case AMR_ERR_CAPACITY: return "AMR_ERR_CAPACITY";
     case AMR_ERR_RANGE: return "AMR_ERR_RANGE";
