@@ -133,8 +133,8 @@ static amr_err_t drop_repeats(const float *xy, uint32_t n, corners_t *k)
 /* Segments, then a spiral pair at each interior vertex: as large as
  * fillet_max (the size of amr_traj_fillet_radius) and the neighbouring
  * segments allow (the whole first and last segment, half of the others),
- * shrunk until free (amr_traj_fillet_radius); a corner none fits stays
- * sharp. */
+ * shrunk until it clears the map (amr_traj_fillet_radius); a corner none
+ * fits stays sharp. */
 static void corner_fillets(amr_traj_t *tr, const amr_map_t *map, float c,
                            const amr_traj_limits_t *lim, corners_t *k)
 {
@@ -228,25 +228,29 @@ static void scale_speed_near(amr_traj_t *tr, float s_a, float s_b, float f)
  * exact plant (Eqs. 3-5: turn first, then drive) the deadbeat tracker
  * turns to the chord a -> b and drives its length, so its speed is the
  * chord over Ts and its turn rate the change of the chords' directions
- * (*phi, the previous one's; a chord under AMR_TRACKER_SHORT_CHORD-like
- * 5 mm is driven on the reference's heading). Returns the largest ratio
- * of a command to its limit: speed, turn rate, each wheel's speed, and
- * from the previous command (*v1, *w1) the accelerations and each wheel's
- * torque (Eqs. 25-30). The windows of the two differ by half a period,
+ * (*phi, the previous one's; a chord under AMR_TRAJ_SHORT_CHORD is driven
+ * on the reference's heading). Returns the largest ratio of a command to
+ * its limit: speed, turn rate, each wheel's speed, and from the previous
+ * command (*v1, *w1) the accelerations and each wheel's torque
+ * (amr_inverse_dynamics, Eqs. 25-30). The windows of the two differ by half a period,
  * so a reference at a limit can ask a little more of a period. */
 static float period_excess(const amr_traj_limits_t *lim, const amr_traj_ref_t *a,
                            const amr_traj_ref_t *b, float *phi, float *v1, float *w1)
 {
     const float ts = lim->ts;
     float d = amr_normf(b->x - a->x, b->y - a->y);
-    float dir = d > 5e-3f ? amr_atan2f(b->y - a->y, b->x - a->x) : b->theta;
+    float dir = d > AMR_TRAJ_SHORT_CHORD ? amr_atan2f(b->y - a->y, b->x - a->x) : b->theta;
     float v = d / ts, w = amr_wrap_pi(dir - *phi) / ts;
-    float acc = (v - *v1) / ts, alpha = (w - *w1) / ts;
-    float rm = lim->r * lim->M, ki = 2.0f * lim->r / lim->L * lim->I;
-    float tau = 0.5f * (fabsf(rm * acc) + fabsf(ki * alpha));
+    const amr_robot_params_t body = {lim->r, lim->L, lim->M, lim->I};
+    amr_wheel_cmd_t c;
+    if (amr_inverse_dynamics(&body, v, w, *v1, *w1, ts, &c) != AMR_OK) {
+        return 0.0f; /* not finite: nothing to slow down for (the build checked its inputs) */
+    }
+    float tau = fabsf(c.tau_r) > fabsf(c.tau_l) ? fabsf(c.tau_r) : fabsf(c.tau_l);
+    float wheel = fabsf(c.v_r) > fabsf(c.v_l) ? fabsf(c.v_r) : fabsf(c.v_l);
     float q = v / lim->v_max;
-    float r[] = {fabsf(w) / lim->w_max, (v + 0.5f * fabsf(w) * lim->L) / lim->wheel_max,
-                 fabsf(acc) / lim->a_max, fabsf(alpha) / lim->alpha_max, tau / lim->torque_max};
+    float r[] = {fabsf(w) / lim->w_max, wheel / lim->wheel_max, fabsf(c.acc_lin) / lim->a_max,
+                 fabsf(c.acc_ang) / lim->alpha_max, tau / lim->torque_max};
     for (unsigned i = 0; i < sizeof r / sizeof r[0]; ++i) {
         q = r[i] > q ? r[i] : q;
     }
@@ -393,7 +397,6 @@ static void sample_moving(const amr_traj_t *tr, const amr_leg_t *lg, float t, am
     float tau = t - tt[lo];
     float dt = tt[hi] - tt[lo];
     if (tau > dt) tau = dt;
-    float acc = (v[hi] * v[hi] - v[lo] * v[lo]) / (2.0f * lg->ds);
     float s, vel;
     if (v[lo] + v[hi] > 1e-9f && dt > 0.0f) {
         /* constant acceleration, by the fraction of the interval's
@@ -402,11 +405,12 @@ static void sample_moving(const amr_traj_t *tr, const amr_leg_t *lg, float t, am
         float phi = tau / dt, dv = v[hi] - v[lo];
         s = 2.0f * lg->ds * phi * (v[lo] + 0.5f * dv * phi) / (v[lo] + v[hi]);
         vel = v[lo] + dv * phi;
-        acc = dv / dt;
+        ref->a = dv / dt;
     } else { /* 0 -> 0 over ds: triangle at a_max */
         float a = tr->lim.a_max, half = 0.5f * dt;
         s = tau <= half ? 0.5f * a * tau * tau : lg->ds - 0.5f * a * (dt - tau) * (dt - tau);
         vel = tau <= half ? a * tau : a * (dt - tau);
+        ref->a = tau <= half ? a : -a;
     }
     if (s > lg->ds) s = lg->ds;
     if (vel < 0.0f) vel = 0.0f; /* rounding at the end of a braking interval */
@@ -417,9 +421,6 @@ static void sample_moving(const amr_traj_t *tr, const amr_leg_t *lg, float t, am
                        lg->s_begin + lg->ds * (float)(lo + 1u), s / lg->ds, &k, &dk);
     ref->v = vel;
     ref->w = k * vel;
-    ref->a = v[lo] + v[hi] > 1e-9f && dt > 0.0f
-                 ? acc
-                 : (tau <= 0.5f * dt ? tr->lim.a_max : -tr->lim.a_max);
     ref->kappa = k;
     ref->dkappa = dk;
     ref->alpha = dk * vel * vel + k * ref->a;

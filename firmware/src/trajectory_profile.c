@@ -249,19 +249,29 @@ static float lp_max_x(const lp_t *lp)
     return hi > 0.0f ? hi : 0.0f;
 }
 
-/* The largest feasible acceleration at x (at least the smallest). */
-static float lp_max_u(const lp_t *lp, float x)
+/* The feasible accelerations at x: [*lo, *hi] (the largest lower bound,
+ * the smallest upper one). */
+static void lp_u_range(const lp_t *lp, float x, float *lo, float *hi)
 {
-    float up = 1e30f, lo = -1e30f;
+    float up = 1e30f, dn = -1e30f;
     for (uint32_t k = 0; k < lp->n_up; ++k) {
         float u = lp->up_p[k] + lp->up_q[k] * x;
         up = u < up ? u : up;
     }
     for (uint32_t j = 0; j < lp->n_lo; ++j) {
         float u = lp->lo_p[j] + lp->lo_q[j] * x;
-        lo = u > lo ? u : lo;
+        dn = u > dn ? u : dn;
     }
-    return up > lo ? up : lo;
+    *lo = dn;
+    *hi = up;
+}
+
+/* The largest feasible acceleration at x (at least the smallest). */
+static float lp_max_u(const lp_t *lp, float x)
+{
+    float lo, hi;
+    lp_u_range(lp, x, &lo, &hi);
+    return hi > lo ? hi : lo;
 }
 
 /* The turn in place's angular acceleration: alpha_max, or less where the
@@ -336,15 +346,5 @@ void amr_traj_accel_range(const amr_traj_t *tr, float s, float v, float *lo, flo
         curvature_at(tr, s, side ? 1.0f : -1.0f, &k, &dk);
         lp_point(&lp, &tr->lim, k, dk, 0.0f, 0.0f);
     }
-    float x = v * v, up = 1e30f, dn = -1e30f;
-    for (uint32_t k = 0; k < lp.n_up; ++k) {
-        float u = lp.up_p[k] + lp.up_q[k] * x;
-        up = u < up ? u : up;
-    }
-    for (uint32_t j = 0; j < lp.n_lo; ++j) {
-        float u = lp.lo_p[j] + lp.lo_q[j] * x;
-        dn = u > dn ? u : dn;
-    }
-    *lo = dn;
-    *hi = up;
+    lp_u_range(&lp, v * v, lo, hi);
 }

@@ -48,7 +48,7 @@
 /* Below this chord (m) the deadbeat move turns to the reference's heading
  * half-way through the period instead of the chord's direction, which a
  * lateral offset of e turns by e / d (amr_tracker_track). */
-#define AMR_TRACKER_SHORT_CHORD 5e-3f
+#define AMR_TRACKER_SHORT_CHORD AMR_TRAJ_SHORT_CHORD
 
 /* A wheel command as the tracker sent it (m/s), for the predictor. */
 typedef struct {

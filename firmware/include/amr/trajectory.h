@@ -69,6 +69,13 @@ typedef struct {
  * 1.0, and the paper's body r 0.035, M 1.13, I 0.36. */
 void amr_traj_limits_default(amr_traj_limits_t *lim);
 
+/* Below this chord (m) between two samples a period's straight move is
+ * driven on the reference's heading: its direction is ill-conditioned
+ * (a lateral offset e turns it by e / d). The deadbeat tracker does so
+ * (AMR_TRACKER_SHORT_CHORD), and the build's check of the periods' commands
+ * reads them the same way. */
+#define AMR_TRAJ_SHORT_CHORD 5e-3f
+
 /* Below this size (m, see amr_traj_fillet_radius) a corner stays sharp. */
 #define AMR_TRAJ_MIN_FILLET 0.005f
 /* Nor is a spiral pair made whose half length would be below this (m):
